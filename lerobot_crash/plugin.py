@@ -1,0 +1,5 @@
+"""Registers this plugin's LeRobot types (robot, teleoperator, policies, env) by importing them.
+
+LeRobot's config classes register themselves with `draccus.ChoiceRegistry` when their module is
+imported; LeRobot imports `lerobot_env_crash` at start-up, which imports this module.
+"""
