@@ -7,8 +7,8 @@ import sys
 
 # verb -> "module:function"; the function takes argv (the arguments after the verb) and returns an exit code.
 COMMANDS: dict[str, str] = {
-    "worlds": "lerobot_crash.envs.sim.commands:worlds_main",
-    "render": "lerobot_crash.envs.sim.commands:render_main",
+    "worlds": "lerobot_crash.world_commands:worlds_main",
+    "render": "lerobot_crash.world_commands:render_main",
 }
 
 USAGE = "usage: lerobot-crash <verb> [--help]\n\nverbs:\n" + "\n".join(f"  {v}" for v in COMMANDS)

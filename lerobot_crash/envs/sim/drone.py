@@ -38,6 +38,8 @@ class DroneParams:
     # Attitude loop natural frequency (Hz) and damping: tilt settles in about 0.2 s.
     attitude_bandwidth_hz: float = 3.0
     attitude_damping: float = 0.9
+    # Yaw-rate loop time constant (s).
+    yaw_time_constant_s: float = 0.1
     # Most torque the rotors can give (N m): a hard hit can overpower it and flip the drone.
     max_torque_nm: float = 0.06
     # Altitude loop: natural frequency (Hz) of the ultrasound height hold.
@@ -96,6 +98,7 @@ class FlightController:
         wn = 2 * math.pi * params.attitude_bandwidth_hz
         self._kp_att = wn * wn
         self._kd_att = 2 * params.attitude_damping * wn
+        self._k_yaw = 1.0 / params.yaw_time_constant_s
         wz = 2 * math.pi * params.altitude_bandwidth_hz
         self._kp_z = wz * wz
         self._kd_z = 2 * 0.9 * wz
@@ -118,7 +121,7 @@ class FlightController:
         torque_body = self.inertia * np.array([
             self._kp_att * (roll_target - roll) - self._kd_att * w[0],
             self._kp_att * (pitch_target - pitch) - self._kd_att * w[1],
-            4.0 * (yaw_rate_target - (w[2] + gyro_bias)),
+            self._k_yaw * (yaw_rate_target - (w[2] + gyro_bias)),
         ])
         torque_body = np.clip(torque_body, -p.max_torque_nm, p.max_torque_nm)
         # Altitude loop: the set-point moves with the vertical speed command.

@@ -52,6 +52,7 @@ TEXTURES = ("plaster", "concrete", "brick", "wood", "tile", "carpet", "metal", "
 OBSTACLE_TYPES = ("chair", "table", "shelf", "pillar", "person", "box")
 SPLITS = ("train", "test")
 N_START_POSES = 5
+MAX_LIGHTS = 8
 
 # Footprint (m) and height (m) of each obstacle type when the file gives none: office furniture sizes.
 # Chairs have high office backs (1.1 m) so they stand in the way of a drone flying at about 1 m.
@@ -365,6 +366,9 @@ class _Reader:
             obstacles=many("obstacles", self.obstacle),
             lights=many("lights", self.light),
         )
+        if len(plan.lights) > MAX_LIGHTS:
+            raise _fail("lights", f["lights"], f"at most {MAX_LIGHTS} lights (what MuJoCo's renderer "
+                        f"draws), got {len(plan.lights)}", self.source)
         if not plan.walls and not plan.glass:
             raise _fail("walls", node, "a building needs at least one wall or glass pane", self.source)
         return plan
