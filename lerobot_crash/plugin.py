@@ -3,3 +3,4 @@
 LeRobot's config classes register themselves with `draccus.ChoiceRegistry` when their module is
 imported; LeRobot imports `lerobot_env_crash` at start-up, which imports this module.
 """
+from lerobot_crash.envs import configs  # noqa: F401
