@@ -1,0 +1,35 @@
+# make test | make demo | make bench — each sets up what is missing first: the system libraries
+# (apt), a Python 3.12 virtual environment in .venv, and this project installed into it.
+
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+# LeRobot 0.6 needs Python >= 3.12: a python3.12 on PATH, else pyenv's newest 3.12.
+PYTHON312 ?= $(shell command -v python3.12 2>/dev/null || ls -d $$(pyenv root 2>/dev/null)/versions/3.12*/bin/python 2>/dev/null | tail -n 1)
+
+.PHONY: setup system-packages test demo bench
+
+system-packages:
+	@bash scripts/system_packages.sh
+
+$(PY):
+	@test -n "$(PYTHON312)" || { echo "Python 3.12 not found: install it (e.g. pyenv install 3.12) or set PYTHON312=/path/to/python3.12"; exit 1; }
+	@echo "creating $(VENV) with $(PYTHON312)"
+	@$(PYTHON312) -m venv $(VENV)
+	@$(PY) -m pip install -q --upgrade pip
+
+$(STAMP): pyproject.toml | $(PY)
+	@echo "installing lerobot-crash and its dependencies into $(VENV) (LeRobot, torch, MuJoCo: a few minutes the first time)"
+	@$(PY) -m pip install -q -e '.[test]'
+	@touch $(STAMP)
+
+setup: system-packages $(STAMP)
+
+test: setup
+	$(PY) -m pytest -q
+
+demo: setup
+	$(VENV)/bin/lerobot-crash demo
+
+bench: setup
+	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
