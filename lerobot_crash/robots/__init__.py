@@ -1,0 +1,1 @@
+"""LeRobot robots of this plugin (laid out as ``lerobot/robots``)."""
