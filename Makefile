@@ -4,8 +4,10 @@
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
-# LeRobot 0.6 needs Python >= 3.12: a python3.12 on PATH, else pyenv's newest 3.12.
-PYTHON312 ?= $(shell command -v python3.12 2>/dev/null || ls -d $$(pyenv root 2>/dev/null)/versions/3.12*/bin/python 2>/dev/null | tail -n 1)
+# LeRobot 0.6 needs Python >= 3.12: pyenv's newest 3.12, else a python3.12 on PATH that runs
+# (pyenv's shim for python3.12 is on PATH even where it refuses to run).
+PYTHON312 ?= $(shell for p in $$(ls -d $$(pyenv root 2>/dev/null)/versions/3.12*/bin/python 2>/dev/null | sort -V -r) python3.12; do \
+	$$p -c 'import sys; assert sys.version_info[:2] == (3, 12)' 2>/dev/null && { command -v $$p; break; }; done)
 
 .PHONY: setup system-packages test demo bench
 

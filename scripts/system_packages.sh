@@ -10,9 +10,10 @@ declare -A needs=(
   [libOSMesa.so]="libosmesa6"
   [libavcodec.so]="ffmpeg"
 )
+installed=$(ldconfig -p)
 missing=()
 for lib in "${!needs[@]}"; do
-  if ! ldconfig -p | grep -q "$lib"; then
+  if ! grep -q "$lib" <<<"$installed"; then
     missing+=(${needs[$lib]})
   fi
 done
