@@ -72,11 +72,11 @@ def draw_floorplan(plan: FloorPlan, ax: Axes | None = None, poses: bool = True) 
             x, y = pose.at
             yaw = math.radians(pose.yaw)
             ax.annotate("", xy=(x + 1.6 * arrow * math.cos(yaw), y + 1.6 * arrow * math.sin(yaw)),
-                        xytext=(x, y), zorder=6,
+                        xytext=(x, y), zorder=6, annotation_clip=True,
                         arrowprops={"arrowstyle": "-|>", "color": START_COLOR, "lw": 1.5})
             ax.plot([x], [y], "o", color=START_COLOR, ms=4, zorder=6)
             ax.text(x - 0.8 * arrow * math.cos(yaw), y - 0.8 * arrow * math.sin(yaw), str(i),
-                    color=START_COLOR, fontsize=8, ha="center", va="center", zorder=6)
+                    color=START_COLOR, fontsize=8, ha="center", va="center", zorder=6, clip_on=True)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
