@@ -1,0 +1,1 @@
+"""LeRobot teleoperators of this plugin (laid out as ``lerobot/teleoperators``)."""
