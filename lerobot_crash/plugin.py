@@ -4,3 +4,5 @@ LeRobot's config classes register themselves with `draccus.ChoiceRegistry` when 
 imported; LeRobot imports `lerobot_env_crash` at start-up, which imports this module.
 """
 from lerobot_crash.envs import configs  # noqa: F401
+from lerobot_crash.robots.ardrone import config_ardrone  # noqa: F401
+from lerobot_crash.teleoperators import drone_keyboard  # noqa: F401
