@@ -405,6 +405,8 @@ def _same_setting(reported: str | None, asked: str) -> bool:
 def _describe(navdata: Navdata | None) -> str:
     if navdata is None:
         return "no navdata"
-    state = ControlState(navdata.control_state).name if navdata.control_state in ControlState._value2member_map_ \
-        else str(navdata.control_state)
+    try:
+        state = ControlState(navdata.control_state).name
+    except ValueError:
+        state = str(navdata.control_state)
     return f"control state {state}, state bits {navdata.state!r}"

@@ -1,9 +1,9 @@
 """The four links to an AR.Drone 2.0, each kept alive by its own thread.
 
 - ``CommandLink`` (UDP 5556): every 30 ms one datagram with AT*REF (the fly and emergency bits as
-  they should be now) and AT*PCMD (the current motion, or hover), plus any one-off commands queued
-  since the last tick. A hook runs before each datagram so the caller's safety rules act at the same
-  rate, even when its own loop has stalled.
+  they should be now) and AT*PCMD (the current motion, or hover); one-off commands (configuration,
+  flat trim...) go out as soon as they are queued. A hook runs before each periodic datagram so the
+  caller's safety rules act at the same rate, even when its own loop has stalled.
 - ``NavdataLink`` (UDP 5554): wakes the drone with ``01 00 00 00``, keeps the newest packet, drops and
   counts bad ones, wakes the drone again when the stream goes quiet (as ARDroneLib does after 1 s).
 - ``VideoLink`` (TCP 5555): reassembles PaVE frames, decodes H.264 from an IDR on, keeps the newest
@@ -68,6 +68,7 @@ class CommandLink:
         self._motion: Motion | None = None
         self._queued: list[list[at.ATCommand]] = []
         self._stop = threading.Event()
+        self._wake = threading.Event()
         self._thread = threading.Thread(target=self._run, name="ardrone-commands", daemon=True)
         self.datagrams_sent = 0
         self.send_errors = 0
@@ -97,12 +98,13 @@ class CommandLink:
         return self._motion
 
     def send_once(self, *commands: at.ATCommand) -> None:
-        """Send these commands together, in one datagram, with the next tick."""
+        """Send these commands together, in one datagram, now."""
         with self._lock:
             self._queued.append(list(commands))
+        self._wake.set()
 
-    def _tick(self) -> None:
-        if self.before_send is not None:
+    def _tick(self, periodic: bool) -> None:
+        if periodic and self.before_send is not None:
             try:
                 self.before_send()
             except Exception:  # a safety hook must never stop the command stream
@@ -110,7 +112,8 @@ class CommandLink:
         with self._lock:
             motion = self._motion
             groups = [[at.ref(takeoff=self._fly, emergency=self._emergency_bit),
-                       at.hover() if motion is None else at.pcmd(*motion)]] + self._queued
+                       at.hover() if motion is None else at.pcmd(*motion)]] if periodic else []
+            groups += self._queued
             self._queued = []
         for group in groups:
             for datagram in self._sequencer.pack(group):
@@ -125,15 +128,17 @@ class CommandLink:
     def _run(self) -> None:
         next_tick = time.monotonic()
         while not self._stop.is_set():
-            self._tick()
+            self._tick(periodic=True)
             next_tick += self.period_s
-            delay = next_tick - time.monotonic()
-            if delay < -self.period_s:  # fell far behind (machine suspended): do not burst
+            if next_tick < time.monotonic() - self.period_s:  # fell far behind (suspended): no burst
                 next_tick = time.monotonic()
-            self._stop.wait(max(0.0, delay))
+            while not self._stop.is_set() and self._wake.wait(max(0.0, next_tick - time.monotonic())):
+                self._wake.clear()
+                self._tick(periodic=False)
 
     def close(self) -> None:
         self._stop.set()
+        self._wake.set()
         if self._thread.is_alive():
             self._thread.join(timeout=1.0)
         self._sock.close()
