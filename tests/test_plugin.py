@@ -27,8 +27,14 @@ def choices(cli: str, flag: str) -> set[str]:
 @pytest.mark.parametrize(
     "cli, flag, registered",
     [
+        ("lerobot-train", "--policy.type", "crash_classifier"),
         ("lerobot-train", "--env.type", "crash_indoor"),
+        ("lerobot-eval", "--policy.type", "crash_classifier"),
         ("lerobot-eval", "--env.type", "crash_indoor"),
+        ("lerobot-record", "--robot.type", "ardrone"),
+        ("lerobot-record", "--teleop.type", "drone_keyboard"),
+        ("lerobot-teleoperate", "--robot.type", "ardrone"),
+        ("lerobot-teleoperate", "--teleop.type", "drone_keyboard"),
     ],
 )
 def test_lerobot_cli_lists_the_registered_type(cli, flag, registered):
