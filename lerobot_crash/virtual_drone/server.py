@@ -33,7 +33,7 @@ import numpy as np
 from lerobot_crash.envs.sim import SimConfig, Simulator, load_world
 from lerobot_crash.envs.sim import DroneState as SimState
 from lerobot_crash.robots.ardrone.protocol.client import DroneAddress
-from lerobot_crash.robots.ardrone.protocol.navdata import NAVDATA_WAKE
+from lerobot_crash.robots.ardrone.protocol.navdata import NAVDATA_WAKE, ControlState
 from lerobot_crash.virtual_drone.camera import H264Encoder
 from lerobot_crash.virtual_drone.firmware import Firmware
 
@@ -117,6 +117,8 @@ class VirtualDrone:
         self.video_frames_sent = 0
         self.navdata_sent = 0
         self.collisions: list = []  # every contact the simulator reported, in order
+        self._touching = False
+        self._reported_phase = ""
         self.address: DroneAddress | None = None
 
     # -- lifecycle ---------------------------------------------------------------------------------
@@ -143,7 +145,7 @@ class VirtualDrone:
         for thread in self._threads:
             thread.start()
         a = self.address
-        logger.info("virtual AR.Drone in %s on %s: AT %d, navdata %d, video %d, control %d", c.world,
+        logger.debug("virtual AR.Drone in %s on %s: AT %d, navdata %d, video %d, control %d", c.world,
                     c.host, a.at_port, a.navdata_port, a.video_port, a.control_port)
         return self
 
@@ -211,11 +213,17 @@ class VirtualDrone:
                     self._steps += due
                     if info.collision is not None:
                         self.collisions.append(info.collision)
-                        logger.info("hit %s at %.1f s", info.collision.surface, info.collision.time_s)
+                        if not self._touching:
+                            logger.info("hit the %s", info.collision.surface)
+                    self._touching = info.collision is not None
                 state = self.sim.state()
                 if self._acc_peak is None or _jolt(state.accelerometer) > _jolt(self._acc_peak):
                     self._acc_peak = state.accelerometer
                 self.firmware.update(now, state)
+                phase = _phase(self.firmware)
+                if phase != self._reported_phase:
+                    self._reported_phase = phase
+                    logger.info("%s at %.2f m", phase, state.altitude_m)
                 self._serve_control()
                 if now >= next_navdata:
                     self._send_navdata(state, now)
@@ -335,6 +343,14 @@ class VirtualDrone:
                     frame = frame[:64 + (len(frame) - 64) // 2]
                 client.sendall(frame)
                 self.video_frames_sent += 1
+
+
+def _phase(firmware: Firmware) -> str:
+    """What the drone is doing, in the words of a log line (flying and hovering are one)."""
+    if firmware.emergency:
+        return "emergency"
+    state = firmware.control_state
+    return "flying" if state in (ControlState.FLYING, ControlState.HOVERING) else state.name.lower().replace("_", " ")
 
 
 def _jolt(acc: np.ndarray) -> float:

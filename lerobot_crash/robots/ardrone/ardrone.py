@@ -49,6 +49,8 @@ STREAM_SIZES = {"360p": (640, 360), "720p": (1280, 720)}
 # Altitude error (m) within which the climb to flight_height_m is done, and its gain (per m).
 HEIGHT_TOLERANCE_M = 0.08
 HEIGHT_GAIN = 1.5
+# An image older than this (s) is reported as stale (it is still returned: the loop must go on).
+STALE_VIDEO_S = 1.0
 
 
 def _bool(value: bool) -> str:
@@ -77,6 +79,7 @@ class ARDrone(Robot):
         self._climb_to: float | None = None
         self._climb_deadline = 0.0
         self._link_lost = False
+        self._stale_warned = -math.inf
         self._atexit = None
         # One configuration session per connection, in the drone's multi-configuration (2.0 firmware).
         self._config_ids = (f"{random.getrandbits(32):08x}", _hex_id(config.id or "lerobot"),
@@ -209,6 +212,8 @@ class ARDrone(Robot):
         ``wait``, return when the drone reports that it flies (raises ``RuntimeError`` otherwise)."""
         client = self._require_client()
         navdata = client.navdata.latest
+        if client.commands.fly and self.airborne:
+            return
         if navdata is not None and navdata.state & DroneState.EMERGENCY:
             self._request_emergency(False)
             if wait and client.navdata.wait_for(lambda n: not n.state & DroneState.EMERGENCY, 2.0) is None:
@@ -275,6 +280,10 @@ class ARDrone(Robot):
                         "yaw.pos": yaw, "z.pos": d.altitude_mm / 1000.0, "battery.pct": float(d.battery_pct)})
         obs["x.acc"], obs["y.acc"], obs["z.acc"] = acc
         obs[self.config.camera] = client.video.latest_image
+        age = client.video.age_s
+        if age > STALE_VIDEO_S and time.monotonic() - self._stale_warned > STALE_VIDEO_S:
+            self._stale_warned = time.monotonic()
+            logger.warning("the newest video frame is %.1f s old: the video link is reconnecting", age)
         return obs
 
     @check_if_not_connected
@@ -327,7 +336,8 @@ class ARDrone(Robot):
                              "landing" if c.on_link_loss == "land" else "hovering until it is back")
             if c.on_link_loss == "land":
                 client.commands.set_fly(False)
-                self._climb_to = None
+                with self._lock:
+                    self._climb_to = None
             client.commands.set_motion(None)
             return
         if self._link_lost:

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from lerobot_crash.robots.ardrone import ARDrone, ARDroneConfig
-from lerobot_crash.robots.ardrone.config_ardrone import EMERGENCY, TAKEOFF
+from lerobot_crash.robots.ardrone.config_ardrone import EMERGENCY, LAND, TAKEOFF
 from lerobot_crash.robots.ardrone.protocol.navdata import ControlState
 
 STATE_KEYS = ["x.vel", "y.vel", "z.vel", "roll.pos", "pitch.pos", "yaw.pos", "z.pos",
@@ -107,13 +107,16 @@ def test_connects_takes_off_flies_forward_for_two_seconds_and_lands(drone, robot
     assert not robot.is_connected
 
 
-def test_flight_keys_in_the_action_take_off_and_cut_the_motors(drone, robot_config):
+def test_flight_keys_in_the_action_take_off_land_and_cut_the_motors(drone, robot_config):
     robot = ARDrone(robot_config(navdata_demo=False))
     robot.connect()
     try:
         robot.send_action({**HOVER, TAKEOFF: 1.0})
         assert wait_until(lambda: robot.airborne, 5.0)
-        fly(robot, HOVER, 0.5)
+        robot.send_action({**HOVER, LAND: 1.0})
+        assert wait_until(lambda: drone.firmware.control_state == ControlState.LANDED, 5.0)
+        robot.send_action({**HOVER, TAKEOFF: 1.0})
+        assert wait_until(lambda: robot.airborne, 5.0)
         robot.send_action({**HOVER, EMERGENCY: 1.0})
         assert wait_until(lambda: drone.firmware.emergency and not drone.state().flying, 2.0)
         assert wait_until(lambda: drone.state().altitude_m < 0.2, 3.0)  # it fell

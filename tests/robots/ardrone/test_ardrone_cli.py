@@ -2,6 +2,7 @@
 ``lerobot-record`` (in a subprocess, registered through the plugin), with the drone keyboard playing
 a key script since no one types here; the recorded dataset reads back with ``LeRobotDataset``."""
 
+import signal
 import subprocess
 import sys
 import threading
@@ -50,15 +51,29 @@ def run(command: list[str]) -> subprocess.CompletedProcess:
     return result
 
 
-def test_lerobot_teleoperate_flies_the_virtual_drone(drone):
+def test_lerobot_teleoperate_flies_the_virtual_drone_and_ctrl_c_lands_it(drone):
     track = Track(drone)
-    run([str(BIN / "lerobot-teleoperate"), *robot_args(drone), "--teleop.type=drone_keyboard",
-         "--teleop.key_source=script", "--teleop.key_script=0.2:t, 1.5-3.5:w, 4:h", "--teleop_time_s=6", "--fps=30"])
+    start_x = drone.state().position[0]
+    pilot = subprocess.Popen(
+        [str(BIN / "lerobot-teleoperate"), *robot_args(drone), "--teleop.type=drone_keyboard",
+         "--teleop.key_source=script", "--teleop.key_script=0.2:t, 1.5-3.5:w", "--fps=30"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 180
+        while time.monotonic() < deadline and pilot.poll() is None and \
+                drone.state().position[0] - start_x < 1.5:  # t took off, w flies forward
+            time.sleep(0.1)
+        assert pilot.poll() is None and drone.state().flying
+        pilot.send_signal(signal.SIGINT)  # the user's Ctrl-C, mid-flight
+        _, stderr = pilot.communicate(timeout=60)
+    finally:
+        if pilot.poll() is None:
+            pilot.kill()
     states = track.stop()
-    heights = [s.altitude_m for s in states]
-    assert max(heights) > 0.8  # t took off
-    assert states[-1].position[0] - states[0].position[0] > 1.5  # w flew forward
-    assert not states[-1].flying and drone.firmware.control_state == ControlState.LANDED  # h landed it
+    assert pilot.returncode == 0, stderr[-3000:]
+    assert max(s.altitude_m for s in states) > 0.8
+    assert not states[-1].flying and drone.firmware.control_state == ControlState.LANDED  # landed, not dropped
+    assert not drone.firmware.emergency
 
 
 def test_lerobot_record_writes_a_dataset_of_a_flight_that_reads_back(drone, tmp_path):
