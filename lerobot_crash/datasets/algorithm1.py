@@ -68,7 +68,7 @@ class Algorithm1Config:
     # way, gives up: the place where it is becomes the start.
     max_return_s: float = 20.0
     # Cannot recover: tilted beyond this (rad), on the floor (below this altitude, m), or the
-    # battery (%) too low for another run.
+    # battery (percent) too low for another run.
     flipped_tilt_rad: float = math.radians(60)
     floor_altitude_m: float = 0.2
     min_battery_pct: float = 5.0

@@ -110,29 +110,38 @@ def parse_shard(shard: str) -> tuple[int, int]:
 
 
 def resolve_worlds(spec: str) -> list[str]:
+    """The worlds of ``--worlds``: built-in names and floor-plan files, each checked to load."""
     from lerobot_crash.envs.sim import load_world, world_names
 
     if spec in ("train", "test"):
         return list(world_names(spec))
     if spec == "all":
         return list(world_names())
-    names = [name.strip() for name in spec.split(",") if name.strip()]
-    if not names:
+    worlds = [name.strip() for name in spec.split(",") if name.strip()]
+    if not worlds:
         raise ValueError("--worlds is empty: use train, test, all or world names")
-    for name in names:
-        load_world(name)  # a clear error for a name that is not a world
-    return names
+    for world in worlds:
+        load_world(world)  # a clear error for a name that is not a world
+    return worlds
+
+
+def world_name(world: str) -> str:
+    """The name a world goes by in the dataset: its floor plan's name (a file's, too)."""
+    from lerobot_crash.envs.sim import load_world
+
+    return load_world(world).name
 
 
 @dataclass(frozen=True)
 class Unit:
     index: int  # the world's position in the collection's world list
-    world: str
+    world: str  # as given: a built-in name or a floor-plan file
+    world_name: str  # its floor plan's name, as the dataset records it
     quota: int
 
     @property
     def name(self) -> str:
-        return f"{self.index:02d}-{Path(self.world).stem}"
+        return f"{self.index:02d}-{self.world_name}"
 
 
 def plan_units(cfg: CollectConfig, worlds: list[str]) -> list[Unit]:
@@ -145,7 +154,8 @@ def plan_units(cfg: CollectConfig, worlds: list[str]) -> list[Unit]:
     index, count = parse_shard(cfg.shard)
     if count > len(worlds):
         raise ValueError(f"--shard {cfg.shard}: only {len(worlds)} worlds to share among {count} shards")
-    return [Unit(i, w, q) for i, (w, q) in enumerate(zip(worlds, quotas)) if q > 0 and i % count == index]
+    return [Unit(i, w, world_name(w), q) for i, (w, q) in enumerate(zip(worlds, quotas))
+            if q > 0 and i % count == index]
 
 
 # -- flying ---------------------------------------------------------------------------------------
@@ -304,7 +314,7 @@ def collect_unit(cfg: CollectConfig, unit: Unit, workdir: Path, labeling: dict,
             localizer = (ExternalPose(lambda: (*sim.state().position[:2], sim.state().yaw))
                          if cfg.localizer == "motion_capture" else DeadReckoning())
             alg = Algorithm1(flight_cfg, cfg.labeling, localizer, seed=int(rng.integers(2**31)))
-            for k, trajectory in enumerate(fly(sim, alg, cfg.fps, unit.world, pilot)):
+            for k, trajectory in enumerate(fly(sim, alg, cfg.fps, plan.name, pilot)):
                 if label_trajectory(len(trajectory), n_pos, n_neg) is None:
                     with open(state.dir / "dropped.jsonl", "a") as log:
                         log.write(json.dumps({"flight": flight, "frames": len(trajectory)}) + "\n")
@@ -382,7 +392,7 @@ def collect(cfg: CollectConfig, progress: bool = True) -> dict:
     worlds = resolve_worlds(cfg.worlds)
     units = plan_units(cfg, worlds)
     workdir = _prepare(cfg)
-    labeling = cfg.labeling.info(cfg.fps, worlds)
+    labeling = cfg.labeling.info(cfg.fps, [world_name(w) for w in worlds])
     states = {u.name: UnitState(workdir / u.name) for u in units}
     total = sum(u.quota for u in units)
     done = sum(min(states[u.name].kept, u.quota) for u in units)
@@ -429,7 +439,10 @@ def _run_here(cfg, todo, workdir, labeling, progress: _Progress) -> None:
 
 def _run_workers(cfg, todo, workdir, labeling, progress: _Progress) -> None:
     """``cfg.workers`` processes taking units from a queue; their reports come back on another."""
-    ctx = mp.get_context("spawn")  # a fresh interpreter: MuJoCo's GL context does not survive fork
+    # Workers fork from a fresh server process that has imported this module once (MuJoCo's GL
+    # context and torch's threads must not be inherited from a process that used them).
+    ctx = mp.get_context("forkserver")
+    ctx.set_forkserver_preload([__name__])
     tasks, events = ctx.Queue(), ctx.Queue()
     for unit in todo:
         tasks.put(unit)
