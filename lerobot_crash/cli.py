@@ -10,6 +10,7 @@ COMMANDS: dict[str, str] = {
     "worlds": "lerobot_crash.world_commands:worlds_main",
     "render": "lerobot_crash.world_commands:render_main",
     "virtual-drone": "lerobot_crash.virtual_drone.cli:main",
+    "benchmark": "lerobot_crash.benchmark.cli:main",
 }
 
 USAGE = "usage: lerobot-crash <verb> [--help]\n\nverbs:\n" + "\n".join(f"  {v}" for v in COMMANDS)

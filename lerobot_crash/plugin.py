@@ -8,3 +8,4 @@ from lerobot_crash.policies import crash_classifier  # noqa: F401
 from lerobot_crash.envs import configs  # noqa: F401
 from lerobot_crash.robots.ardrone import config_ardrone  # noqa: F401
 from lerobot_crash.teleoperators import drone_keyboard  # noqa: F401
+from lerobot_crash.policies import best_straight, depth_prediction, map_oracle  # noqa: F401

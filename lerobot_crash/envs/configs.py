@@ -113,9 +113,11 @@ class CrashIndoorEnvConfig(EnvConfig):
         others in the batch go on, and its trajectory file is written once."""
         if self.gym_id not in gym.registry:
             importlib.import_module(self.package_name)
-        make_one = freeze_after_episode_end(
-            partial(gym.make, self.gym_id, disable_env_checker=self.disable_env_checker, **self.gym_kwargs)
-        )
+        # "module:id" makes gym import the module first, also in an async env's fresh worker process.
+        make_one = freeze_after_episode_end(partial(
+            gym.make, f"{self.package_name}:{self.gym_id}", disable_env_checker=self.disable_env_checker,
+            **self.gym_kwargs,
+        ))
         env_cls = _make_vec_env_cls(use_async_envs, n_envs)
         extra = {"context": "forkserver"} if env_cls is gym.vector.AsyncVectorEnv else {}
         vec = env_cls([make_one] * n_envs, autoreset_mode=gym.vector.AutoresetMode.NEXT_STEP, **extra)

@@ -245,11 +245,11 @@ class CrashIndoorEnv(gym.Env):
     def _write_trajectory(self, info: dict[str, Any]) -> None:
         start = self.plan.start_poses[self._pose]
         record = {
+            **info,
             "world": self.plan.name,
             "seed": self._seed,
             "fps": self.fps,
             "start_pose": {"index": self._pose, "at": list(start.at), "yaw_deg": start.yaw},
-            **info,
             "xy": self._xy_path,
         }
         self.trajectory_dir.mkdir(parents=True, exist_ok=True)
