@@ -117,8 +117,8 @@ class VirtualDrone:
         self.video_frames_sent = 0
         self.navdata_sent = 0
         self.collisions: list = []  # every contact the simulator reported, in order
-        self._touching = False
-        self._reported_phase = ""
+        self._last_contact_s = -1.0
+        self._reported_phase = "landed"
         self.address: DroneAddress | None = None
 
     # -- lifecycle ---------------------------------------------------------------------------------
@@ -176,6 +176,7 @@ class VirtualDrone:
             self.sim.reset(self.config.pose if pose is None else pose, airborne=False)
             self.firmware = Firmware(self.sim, start_pose=self.config.pose if pose is None else pose)
             self._rebase_clock()
+            self._last_contact_s = -1.0
 
     def reset_video_connection(self) -> None:
         """Drop the video connection abruptly (TCP reset), as a Wi-Fi hiccup does."""
@@ -213,9 +214,9 @@ class VirtualDrone:
                     self._steps += due
                     if info.collision is not None:
                         self.collisions.append(info.collision)
-                        if not self._touching:
+                        if info.collision.time_s - self._last_contact_s > 0.5:  # a new hit, not the same scrape
                             logger.info("hit the %s", info.collision.surface)
-                    self._touching = info.collision is not None
+                        self._last_contact_s = info.collision.time_s
                 state = self.sim.state()
                 if self._acc_peak is None or _jolt(state.accelerometer) > _jolt(self._acc_peak):
                     self._acc_peak = state.accelerometer

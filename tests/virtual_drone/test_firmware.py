@@ -6,7 +6,13 @@ import pytest
 
 from lerobot_crash.envs.sim import SimConfig, Simulator, load_world
 from lerobot_crash.robots.ardrone.protocol import at_commands as at
-from lerobot_crash.robots.ardrone.protocol.navdata import ControlState, DroneState, OptionTag, option_mask, parse_navdata
+from lerobot_crash.robots.ardrone.protocol.navdata import (
+    ControlState,
+    DroneState,
+    OptionTag,
+    option_mask,
+    parse_navdata,
+)
 from lerobot_crash.virtual_drone.firmware import Firmware
 
 

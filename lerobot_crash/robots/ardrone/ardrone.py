@@ -45,7 +45,6 @@ ACTION_KEYS = ("x.vel", "y.vel", "z.vel", "yaw.vel")
 AIRBORNE = (ControlState.FLYING, ControlState.HOVERING, ControlState.GOTO_FIX)
 # video:video_codec values of the 2.0 firmware.
 VIDEO_CODECS = {"360p": 0x81, "720p": 0x83}
-STREAM_SIZES = {"360p": (640, 360), "720p": (1280, 720)}
 # Altitude error (m) within which the climb to flight_height_m is done, and its gain (per m).
 HEIGHT_TOLERANCE_M = 0.08
 HEIGHT_GAIN = 1.5
@@ -121,8 +120,8 @@ class ARDrone(Robot):
         client.commands.before_send = self._guard
         client.navdata.listeners.append(self._on_navdata)
         self._client = client
-        client.open()
         try:
+            client.open()
             if client.navdata.wait_for(lambda n: True, c.connect_timeout_s) is None:
                 raise ConnectionError(
                     f"no navdata from {c.ip}:{c.navdata_port} within {c.connect_timeout_s} s: is this machine "
@@ -313,7 +312,8 @@ class ARDrone(Robot):
     def _on_navdata(self, navdata: Navdata) -> None:
         if navdata.phys is None:
             return
-        acc = tuple(a * frames.STANDARD_GRAVITY / 1000.0 for a in frames.vector_to_rep103(*navdata.phys.accelerometers_mg))
+        mg = frames.vector_to_rep103(*navdata.phys.accelerometers_mg)
+        acc = tuple(a * frames.STANDARD_GRAVITY / 1000.0 for a in mg)
         with self._lock:
             self._acc_last = acc
             if self._acc_peak is None or _jolt(acc) > _jolt(self._acc_peak):

@@ -111,6 +111,10 @@ class TerminalKeys(_Queued):
             self._fd = os.open(self._tty_path, os.O_RDONLY | os.O_NOCTTY)
             self._owns_fd = True
         self._saved = termios.tcgetattr(self._fd)
+        if self._tty_path is None:
+            # LeRobot's own recording-key reader may save and "restore" stdin after we changed it:
+            # put back what the user had, last thing at exit, whatever ran before.
+            atexit.register(_restore_terminal, self._fd, self._saved)
         tty.setcbreak(self._fd)
         attrs = termios.tcgetattr(self._fd)
         attrs[3] &= ~termios.ECHO
@@ -148,16 +152,20 @@ class TerminalKeys(_Queued):
             self._thread.join(timeout=0.5)
             self._thread = None
         if self._fd is not None and self._saved is not None:
-            import termios
-
-            with contextlib.suppress(Exception):
-                termios.tcsetattr(self._fd, termios.TCSADRAIN, self._saved)
+            _restore_terminal(self._fd, self._saved)
             self._saved = None
         if self._owns_fd and self._fd is not None:
             os.close(self._fd)
         self._fd = None
         with contextlib.suppress(Exception):
             atexit.unregister(self.stop)
+
+
+def _restore_terminal(fd: int, attrs: list) -> None:
+    import termios
+
+    with contextlib.suppress(Exception):
+        termios.tcsetattr(fd, termios.TCSADRAIN, attrs)
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,8 @@
-"""LeRobot's own CLIs, as a user runs them, fly the virtual drone: ``lerobot-teleoperate`` and
-``lerobot-record`` (in a subprocess, registered through the plugin), with the drone keyboard playing
-a key script since no one types here; the recorded dataset reads back with ``LeRobotDataset``."""
+"""LeRobot's own CLIs, as a user runs them, fly the virtual drone: ``lerobot-teleoperate`` with keys
+typed into its terminal, ``lerobot-record`` with the drone keyboard playing a key script (LeRobot's
+recording keys would read the same terminal); the dataset reads back with ``LeRobotDataset``."""
 
+import os
 import signal
 import subprocess
 import sys
@@ -51,29 +52,64 @@ def run(command: list[str]) -> subprocess.CompletedProcess:
     return result
 
 
-def test_lerobot_teleoperate_flies_the_virtual_drone_and_ctrl_c_lands_it(drone):
+def test_lerobot_teleoperate_flies_the_virtual_drone_from_keys_typed_in_its_terminal(drone):
+    """The pilot's terminal is a pseudo-terminal: the test types t, holds w (as a terminal repeats a
+    held key), then presses Ctrl-C mid-flight; LeRobot's loop ends and the robot lands the drone."""
+    master, slave = os.openpty()
+    pilot = subprocess.Popen([str(BIN / "lerobot-teleoperate"), *robot_args(drone), "--teleop.type=drone_keyboard",
+                              "--fps=30"], stdin=slave, stdout=slave, stderr=slave, start_new_session=True)
+    os.close(slave)
+    output = bytearray()
+    reader = threading.Thread(target=_drain, args=(master, output), daemon=True)
+    reader.start()
     track = Track(drone)
     start_x = drone.state().position[0]
-    pilot = subprocess.Popen(
-        [str(BIN / "lerobot-teleoperate"), *robot_args(drone), "--teleop.type=drone_keyboard",
-         "--teleop.key_source=script", "--teleop.key_script=0.2:t, 1.5-3.5:w", "--fps=30"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 180
-        while time.monotonic() < deadline and pilot.poll() is None and \
-                drone.state().position[0] - start_x < 1.5:  # t took off, w flies forward
-            time.sleep(0.1)
-        assert pilot.poll() is None and drone.state().flying
-        pilot.send_signal(signal.SIGINT)  # the user's Ctrl-C, mid-flight
-        _, stderr = pilot.communicate(timeout=60)
+        assert _until(lambda: b"ARDrone connected" in output or pilot.poll() is not None, 180)
+        assert _until(lambda: _type_until(master, b"t", lambda: drone.state().altitude_m > 0.8), 20)
+        assert _until(lambda: _type_until(master, b"w", lambda: drone.state().position[0] - start_x > 1.5), 20)
+        assert drone.state().flying
+        pilot.send_signal(signal.SIGINT)  # what the terminal sends on Ctrl-C
+        pilot.wait(timeout=60)
     finally:
         if pilot.poll() is None:
             pilot.kill()
+        os.close(master)
     states = track.stop()
-    assert pilot.returncode == 0, stderr[-3000:]
-    assert max(s.altitude_m for s in states) > 0.8
+    assert pilot.returncode == 0, bytes(output[-3000:]).decode(errors="replace")
     assert not states[-1].flying and drone.firmware.control_state == ControlState.LANDED  # landed, not dropped
     assert not drone.firmware.emergency
+
+
+def _drain(fd: int, into: bytearray) -> None:
+    """Keep reading the pilot's terminal, as a terminal window does (LeRobot prints every loop)."""
+    while True:
+        try:
+            data = os.read(fd, 4096)
+        except OSError:
+            return
+        if not data:
+            return
+        into += data
+
+
+def _type_until(fd: int, key: bytes, done) -> bool:
+    """Type ``key`` 20 times a second (a held key's auto-repeat) for up to 0.5 s, until ``done()``."""
+    for _ in range(10):
+        if done():
+            return True
+        os.write(fd, key)
+        time.sleep(0.05)
+    return done()
+
+
+def _until(predicate, timeout_s: float) -> bool:
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        time.sleep(0.05)
+    return False
 
 
 def test_lerobot_record_writes_a_dataset_of_a_flight_that_reads_back(drone, tmp_path):

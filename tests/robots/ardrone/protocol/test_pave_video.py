@@ -84,11 +84,11 @@ def test_a_truncated_frame_is_dropped_and_the_next_one_kept():
 def test_decoder_starts_at_an_idr_and_returns_rgb_at_the_asked_size():
     encoded = _h264_frames(12)
     assert encoded[0][1] and not encoded[1][1]
-    stream = b"".join(_pave(data, i, FrameType.IDR if key else FrameType.P) for i, (data, key, _) in enumerate(encoded))
+    chunks = [_pave(data, i, FrameType.IDR if key else FrameType.P) for i, (data, key, _) in enumerate(encoded)]
     decoder = H264Decoder(64, 48)
     images = []
     # Start in the middle of a GOP, as a client that connects late would.
-    for frame in PaVEStreamParser().feed(stream[len(_pave(encoded[0][0], 0, 1)) + len(_pave(encoded[1][0], 1, 3)):]):
+    for frame in PaVEStreamParser().feed(b"".join(chunks[2:])):
         image = decoder.decode(frame)
         if image is not None:
             images.append((frame.header.frame_number, image))
@@ -99,7 +99,7 @@ def test_decoder_starts_at_an_idr_and_returns_rgb_at_the_asked_size():
     source = encoded[number][2]
     assert np.abs(image.astype(int) - source.astype(int)).mean() < 8  # lossy, but the same picture
     resized = H264Decoder(32, 24)
-    first_idr = next(f for f in PaVEStreamParser().feed(stream) if f.header.frame_type == FrameType.IDR)
+    first_idr = PaVEStreamParser().feed(chunks[0])[0]
     assert resized.decode(first_idr).shape == (24, 32, 3)
 
 
