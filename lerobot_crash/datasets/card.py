@@ -141,9 +141,10 @@ def card_tags(summary: dict) -> list[str]:
 
 
 def card_kwargs(summary: dict, repo_id: str) -> dict:
-    """What LeRobot's ``create_lerobot_dataset_card`` / ``push_to_hub(**card_kwargs)`` fill in."""
+    """What LeRobot's ``create_lerobot_dataset_card`` / ``push_to_hub(**card_kwargs)`` fill in
+    (the license goes separately: push_to_hub takes it as its own argument)."""
     return {"dataset_description": describe(summary).replace("REPO_ID", f'"{repo_id}"'),
-            "paper": PAPER, "citation_bibtex": CITATION, "license": LICENSE}
+            "paper": PAPER, "citation_bibtex": CITATION}
 
 
 def write_card(root: Path, repo_id: str) -> Path:
@@ -151,6 +152,6 @@ def write_card(root: Path, repo_id: str) -> Path:
     root = Path(root)
     summary = summarize(root)
     card = create_lerobot_dataset_card(tags=card_tags(summary), dataset_info=load_info(root),
-                                       repo_id=repo_id, **card_kwargs(summary, repo_id))
+                                       repo_id=repo_id, license=LICENSE, **card_kwargs(summary, repo_id))
     card.save(root / "README.md")
     return root / "README.md"

@@ -54,6 +54,18 @@ def worlds(tmp_path_factory) -> list[str]:
 
 
 @pytest.fixture(scope="session")
+def collected(worlds, tmp_path_factory):
+    """A small crash dataset collected in the two test worlds by two worker processes, and the
+    collection's summary. Read it, never change it: copy it first."""
+    from lerobot_crash.datasets.collect import CollectConfig, collect
+
+    out = tmp_path_factory.mktemp("collect") / "crashes"
+    summary = collect(CollectConfig(out=out, crashes=6, worlds=",".join(worlds), repo_id="local/test_crashes",
+                                    workers=2, **IMAGE), progress=False)
+    return out, summary
+
+
+@pytest.fixture(scope="session")
 def room():
     return loads(ROOM)
 

@@ -31,20 +31,13 @@ from lerobot_crash.datasets.labels import label_trajectory
 from lerobot_crash.datasets.writer import read_episode_columns
 from lerobot_crash.envs.sim import ACTION_NAMES, STATE_NAMES
 
-CRASHES = 6
+CRASHES = 6  # as many as the `collected` fixture (conftest.py) has
 REPO = "local/test_crashes"
 
 
 def settings(worlds, out, **overrides) -> CollectConfig:
     return CollectConfig(out=out, crashes=CRASHES, worlds=",".join(worlds), repo_id=REPO, image_width=32,
                          image_height=18, **overrides)
-
-
-@pytest.fixture(scope="module")
-def collected(worlds, tmp_path_factory):
-    out = tmp_path_factory.mktemp("collect") / "crashes"
-    summary = collect(settings(worlds, out, workers=2), progress=False)
-    return out, summary
 
 
 def test_the_dataset_reads_back_through_lerobot_with_the_schema(collected):
