@@ -10,11 +10,15 @@ WIDTH, HEIGHT, FPS = 128, 72, 10
 
 
 @pytest.fixture(scope="module")
-def virtual_drone():
+def virtual_drone_config() -> VirtualDroneConfig:
     # The NSH entrance: 25 m ahead and 2 m either side of start pose 0, room for a few seconds' flight.
-    config = VirtualDroneConfig(world="nsh_entrance", at_port=0, navdata_port=0, video_port=0, control_port=0,
-                                image_width=WIDTH, image_height=HEIGHT, video_fps=FPS)
-    with VirtualDrone(config) as drone:
+    return VirtualDroneConfig(world="nsh_entrance", at_port=0, navdata_port=0, video_port=0, control_port=0,
+                              image_width=WIDTH, image_height=HEIGHT, video_fps=FPS)
+
+
+@pytest.fixture(scope="module")
+def virtual_drone(virtual_drone_config):
+    with VirtualDrone(virtual_drone_config) as drone:
         yield drone
 
 

@@ -13,6 +13,7 @@ import pytest
 from lerobot_crash.robots.ardrone import ARDrone, ARDroneConfig
 from lerobot_crash.robots.ardrone.config_ardrone import EMERGENCY, LAND, TAKEOFF
 from lerobot_crash.robots.ardrone.protocol.navdata import ControlState
+from lerobot_crash.virtual_drone import VirtualDrone
 
 STATE_KEYS = ["x.vel", "y.vel", "z.vel", "roll.pos", "pitch.pos", "yaw.pos", "z.pos",
               "x.acc", "y.acc", "z.acc", "battery.pct"]
@@ -188,18 +189,36 @@ def test_a_cut_link_leaves_the_drone_to_its_watchdog_which_hovers(drone, robot_c
     assert not drone.state().flying
 
 
-def test_an_uncaught_exception_in_the_pilots_script_lands_the_drone(drone, robot_config):
-    config = robot_config(navdata_demo=False)
-    script = textwrap.dedent(f"""
-        from lerobot_crash.robots.ardrone import ARDrone, ARDroneConfig
-        robot = ARDrone(ARDroneConfig(ip="127.0.0.1", at_port={config.at_port}, navdata_port={config.navdata_port},
-                                      video_port={config.video_port}, control_port={config.control_port},
-                                      image_width=128, image_height=72, navdata_demo=False))
-        robot.connect()
-        robot.take_off()
-        print("flying", flush=True)
-        raise RuntimeError("the pilot's script crashed")
-    """)
-    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
-    assert "flying" in result.stdout and "the pilot's script crashed" in result.stderr
-    assert not drone.state().flying and drone.firmware.control_state == ControlState.LANDED
+@pytest.fixture(scope="module", autouse=True)
+def crashing_script(virtual_drone_config, tmp_path_factory):
+    """A pilot's script that takes off and then dies of an uncaught exception, run on a virtual drone
+    of its own from the start of this module (importing LeRobot takes a while): (drone, process, log)."""
+    log = tmp_path_factory.mktemp("crash") / "script.log"
+    with VirtualDrone(virtual_drone_config) as drone, open(log, "w") as out:
+        a = drone.address
+        script = textwrap.dedent(f"""
+            from lerobot_crash.robots.ardrone import ARDrone, ARDroneConfig
+            robot = ARDrone(ARDroneConfig(ip="{a.ip}", at_port={a.at_port}, navdata_port={a.navdata_port},
+                                          video_port={a.video_port}, control_port={a.control_port},
+                                          image_width=128, image_height=72, navdata_demo=False))
+            robot.connect()
+            robot.take_off()
+            print("flying", flush=True)
+            raise RuntimeError("the pilot's script crashed")
+        """)
+        process = subprocess.Popen([sys.executable, "-c", script], stdout=out, stderr=subprocess.STDOUT, text=True)
+        try:
+            yield drone, process, log
+        finally:
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+
+
+def test_an_uncaught_exception_in_the_pilots_script_lands_the_drone(crashing_script):
+    drone, process, log = crashing_script
+    process.wait(timeout=120)
+    output = log.read_text()
+    assert "flying" in output and "the pilot's script crashed" in output  # it flew, then died
+    assert not drone.state().flying and drone.state().altitude_m < 0.2
+    assert drone.firmware.control_state == ControlState.LANDED and not drone.firmware.emergency  # landed

@@ -11,9 +11,11 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 from lerobot.datasets import LeRobotDataset
 
 from lerobot_crash.robots.ardrone.protocol.navdata import ControlState
+from lerobot_crash.virtual_drone import VirtualDrone
 
 BIN = Path(sys.executable).parent
 STATE_KEYS = ["x.vel", "y.vel", "z.vel", "roll.pos", "pitch.pos", "yaw.pos", "z.pos",
@@ -44,12 +46,6 @@ class Track(threading.Thread):
         self.running = False
         self.join()
         return self.states
-
-
-def run(command: list[str]) -> subprocess.CompletedProcess:
-    result = subprocess.run(command, capture_output=True, text=True, timeout=240)
-    assert result.returncode == 0, result.stderr[-3000:]
-    return result
 
 
 def test_lerobot_teleoperate_flies_the_virtual_drone_from_keys_typed_in_its_terminal(drone):
@@ -112,13 +108,32 @@ def _until(predicate, timeout_s: float) -> bool:
     return False
 
 
-def test_lerobot_record_writes_a_dataset_of_a_flight_that_reads_back(drone, tmp_path):
-    root = tmp_path / "ardrone_flight"
-    run([str(BIN / "lerobot-record"), *robot_args(drone), "--robot.takeoff_on_connect=true",
-         "--teleop.type=drone_keyboard", "--teleop.key_source=script", "--teleop.key_script=1-3:w",
-         "--dataset.repo_id=local/ardrone_flight", f"--dataset.root={root}", "--dataset.single_task=fly forward",
-         "--dataset.fps=10", "--dataset.episode_time_s=4", "--dataset.num_episodes=1",
-         "--dataset.push_to_hub=false", "--dataset.no_stamp=true", "--play_sounds=false"])
+@pytest.fixture(scope="module", autouse=True)
+def recording(virtual_drone_config, tmp_path_factory):
+    """``lerobot-record`` flying a second virtual drone, started with this module so that it imports
+    LeRobot (tens of seconds on a busy machine) while the teleoperate test flies:
+    (its virtual drone, the process, the dataset root, the process's log)."""
+    root = tmp_path_factory.mktemp("record") / "ardrone_flight"
+    log = root.parent / "lerobot-record.log"
+    with VirtualDrone(virtual_drone_config) as drone, open(log, "w") as out:
+        process = subprocess.Popen(
+            [str(BIN / "lerobot-record"), *robot_args(drone), "--robot.takeoff_on_connect=true",
+             "--teleop.type=drone_keyboard", "--teleop.key_source=script", "--teleop.key_script=1-3:w",
+             "--dataset.repo_id=local/ardrone_flight", f"--dataset.root={root}",
+             "--dataset.single_task=fly forward", "--dataset.fps=10", "--dataset.episode_time_s=4",
+             "--dataset.num_episodes=1", "--dataset.push_to_hub=false", "--dataset.no_stamp=true",
+             "--play_sounds=false"], stdout=out, stderr=subprocess.STDOUT)
+        try:
+            yield drone, process, root, log
+        finally:
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+
+
+def test_lerobot_record_writes_a_dataset_of_a_flight_that_reads_back(recording):
+    drone, process, root, log = recording
+    assert process.wait(timeout=240) == 0, log.read_text()[-3000:]
     assert not drone.state().flying  # landed when recording ended
 
     dataset = LeRobotDataset("local/ardrone_flight", root=root)
