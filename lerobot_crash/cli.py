@@ -10,6 +10,10 @@ COMMANDS: dict[str, str] = {
     "worlds": "lerobot_crash.world_commands:worlds_main",
     "render": "lerobot_crash.world_commands:render_main",
     "virtual-drone": "lerobot_crash.virtual_drone.cli:main",
+    "collect": "lerobot_crash.datasets.collect:main",
+    "label": "lerobot_crash.datasets.label:main",
+    "push": "lerobot_crash.datasets.push:main",
+    "record": "lerobot_crash.datasets.record:main",
     "benchmark": "lerobot_crash.benchmark.cli:main",
 }
 
