@@ -11,7 +11,6 @@ both expect.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections import Counter
 
@@ -66,12 +65,6 @@ def default_configuration(sim: Simulator) -> dict[str, str]:
         "custom:profile_id": DEFAULT_ID,
         "custom:application_id": DEFAULT_ID,
     }
-
-
-def _set_flight_limits(sim: Simulator, **limits: float) -> None:
-    # The simulator reads its flight envelope from DroneParams, also held by its flight controller.
-    sim.drone = dataclasses.replace(sim.drone, **limits)
-    sim._controller.params = sim.drone
 
 
 class Firmware:
@@ -204,7 +197,7 @@ class Firmware:
                   "control:control_yaw": ("max_yaw_rate", 1.0)}
         if key in limits:
             field, scale = limits[key]
-            _set_flight_limits(self.sim, **{field: float(value) * scale})
+            self.sim.set_flight_limits(**{field: float(value) * scale})
 
     # -- time --------------------------------------------------------------------------------------
 

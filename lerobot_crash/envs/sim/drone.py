@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 GRAVITY = 9.81
+# Most vertical acceleration (m/s^2) the altitude loop asks of the rotors: a gentle climb or descent.
+MAX_VERTICAL_ACCELERATION = 3.0
 
 
 @dataclass(frozen=True)
@@ -58,14 +60,16 @@ class SensorNoise:
     # MEMS accelerometer white noise (m/s^2) and constant per-flight bias (m/s^2, std).
     accelerometer_std: float = 0.08
     accelerometer_bias_std: float = 0.05
-    # Optical-flow velocity: white noise (m/s), scale error (fraction, std) and a bias random walk
-    # (m/s per sqrt(s)): tens of centimetres of position error per minute of dead-reckoning.
+    # Optical-flow velocity: white noise (m/s), scale error (fraction, std), and a bias that wanders
+    # (std in m/s) and forgets itself over a correlation time (s) as the floor's texture changes:
+    # tens of centimetres of position error per minute of dead-reckoning, a slow drift in hover.
     velocity_std: float = 0.02
     velocity_scale_std: float = 0.03
-    velocity_bias_walk: float = 0.03
+    velocity_bias_std: float = 0.04
+    velocity_bias_time_s: float = 20.0
     # Yaw-gyro bias (rad/s, std per flight): the yaw-rate loop holds the biased rate, so the true
     # heading turns slowly while the estimate does not, and open-loop straight lines curve.
-    gyro_bias_std: float = math.radians(0.8)
+    gyro_bias_std: float = math.radians(0.3)
     # Further heading drift of the estimate (rad per sqrt(s)).
     yaw_drift_walk: float = math.radians(0.3)
 
@@ -94,6 +98,8 @@ class FlightController:
     def __init__(self, params: DroneParams, inertia: np.ndarray):
         self.params = params
         self.inertia = inertia
+        # Where the altitude loop is headed (m), and the set-point that moves toward it.
+        self.altitude_goal = params.flying_height_m
         self.altitude_target = params.flying_height_m
         wn = 2 * math.pi * params.attitude_bandwidth_hz
         self._kp_att = wn * wn
@@ -105,7 +111,8 @@ class FlightController:
 
     def control(self, action: np.ndarray, rotation: np.ndarray, angular_velocity_body: np.ndarray,
                 velocity_world: np.ndarray, velocity_estimate_body: np.ndarray, gyro_bias: float,
-                altitude: float, dt: float, ceiling_m: float) -> tuple[np.ndarray, np.ndarray]:
+                altitude: float, dt: float, ceiling_m: float, landing: bool = False,
+                ) -> tuple[np.ndarray, np.ndarray]:
         p = self.params
         roll, pitch, _ = euler_from_rotation(rotation)
         # Velocity loop in the heading frame (level body axes), on the drone's own estimate.
@@ -125,10 +132,18 @@ class FlightController:
         ])
         torque_body = np.clip(torque_body, -p.max_torque_nm, p.max_torque_nm)
         # Altitude loop: the set-point moves with the vertical speed command.
-        self.altitude_target = min(max(self.altitude_target + action[2] * p.max_vertical_speed * dt, 0.3),
-                                   ceiling_m - 0.3)
-        vz_target = action[2] * p.max_vertical_speed
+        # Take-off climbs (and the set-point moves) no faster than the vertical speed limit; in
+        # flight the drone keeps 30 cm off the floor and the ceiling, landing goes down to the floor.
+        step = p.max_vertical_speed * dt
+        if landing:
+            self.altitude_goal = 0.0
+        else:
+            self.altitude_goal = min(max(self.altitude_goal + action[2] * step, 0.3), ceiling_m - 0.3)
+        climb = min(max(self.altitude_goal - self.altitude_target, -step), step)
+        self.altitude_target += climb
+        vz_target = climb / dt
         acc_up = self._kp_z * (self.altitude_target - altitude) + self._kd_z * (vz_target - velocity_world[2])
+        acc_up = min(max(acc_up, -MAX_VERTICAL_ACCELERATION), MAX_VERTICAL_ACCELERATION)
         tilt_cos = max(0.5, rotation[2, 2])
         thrust = p.mass_kg * max(0.0, GRAVITY + acc_up) / tilt_cos
         force_world = rotation[:, 2] * thrust
@@ -150,6 +165,9 @@ class VelocityOdometry:
         self.yaw_drift = 0.0
 
     def update(self, velocity_body: np.ndarray, dt: float) -> np.ndarray:
-        self.bias += self.rng.normal(0.0, self.noise.velocity_bias_walk * math.sqrt(dt), size=3)
+        # Ornstein-Uhlenbeck: stationary std velocity_bias_std, correlation time velocity_bias_time_s.
+        tau = self.noise.velocity_bias_time_s
+        self.bias += (-self.bias * dt / tau
+                      + self.rng.normal(0.0, self.noise.velocity_bias_std * math.sqrt(2 * dt / tau), size=3))
         self.yaw_drift += self.gyro_bias * dt + self.rng.normal(0.0, self.noise.yaw_drift_walk * math.sqrt(dt))
         return velocity_body * self.scale + self.bias + self.rng.normal(0.0, self.noise.velocity_std, size=3)

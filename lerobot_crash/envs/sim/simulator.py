@@ -5,6 +5,7 @@ Deterministic: the same plan, pose, seed and commands give the same frames and s
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -135,12 +136,20 @@ class Simulator:
         """Motors on, climb to the flying height (AR.Drone REF take-off)."""
         if self._cannot_recover:
             return
+        if not self._motors_on:
+            self._controller.altitude_target = float(self.data.qpos[self._qpos + 2])
         self._motors_on, self._landing = True, False
-        self._controller.altitude_target = self.drone.flying_height_m
+        self._controller.altitude_goal = self.drone.flying_height_m
 
     def land(self) -> None:
         """Descend and stop the motors on the floor (AR.Drone REF land)."""
         self._landing = True
+
+    def set_flight_limits(self, **limits: float) -> None:
+        """Change the flight envelope in flight (``max_tilt_rad``, ``max_vertical_speed``,
+        ``max_yaw_rate``, ``flying_height_m``, ...: any DroneParams field), as AT*CONFIG does."""
+        self.drone = dataclasses.replace(self.drone, **limits)
+        self._controller.params = self.drone
 
     def emergency(self) -> None:
         """Cut the motors at once (AR.Drone emergency): the drone falls."""
@@ -177,12 +186,10 @@ class Simulator:
         rotation = d.xmat[self._body].reshape(3, 3)
         velocity_world = d.qvel[self._qvel:self._qvel + 3]
         angular_body = d.qvel[self._qvel + 3:self._qvel + 6]  # free joint: angular velocity in body frame
-        action = self._action
-        if self._landing:
-            action = np.array([action[0], action[1], -1.0, action[3]])
         force, torque = self._controller.control(
-            action, rotation, angular_body, velocity_world, self._velocity_estimate,
-            self._odometry.gyro_bias, float(d.qpos[self._qpos + 2]), dt, self.plan.ceiling_height)
+            self._action, rotation, angular_body, velocity_world, self._velocity_estimate,
+            self._odometry.gyro_bias, float(d.qpos[self._qpos + 2]), dt, self.plan.ceiling_height,
+            landing=self._landing)
         xfrc[:3] = force
         xfrc[3:] = torque
         self._flight_time_s += dt

@@ -18,7 +18,8 @@ from lerobot_crash.envs.sim import (
 )
 from lerobot_crash.envs.sim.floorplan import StartPose
 
-PERFECT_SENSORS = SensorNoise(0, 0, 0, 0, 0, 0, 0)
+PERFECT_SENSORS = SensorNoise(accelerometer_std=0, accelerometer_bias_std=0, velocity_std=0, velocity_scale_std=0,
+                              velocity_bias_std=0, gyro_bias_std=0, yaw_drift_walk=0)
 FORWARD = [0.3, 0, 0, 0]
 
 
@@ -181,6 +182,21 @@ def test_observation_state_is_the_contract():
     assert state.shape == (len(STATE_NAMES),) == (11,) and state.dtype == np.float32
     assert state[STATE_NAMES.index("z.pos")] == pytest.approx(1.0, abs=0.05)
     assert state[STATE_NAMES.index("battery.pct")] == pytest.approx(100, abs=0.1)
+
+
+def test_take_off_climbs_gently_and_a_long_wait_on_the_ground_does_not_make_it_drift():
+    sim = Simulator(load_world("nsh_entrance"))
+    sim.reset(0, airborne=False)
+    sim.step([0, 0, 0, 0], 120.0)  # two minutes on the floor before take-off
+    sim.take_off()
+    gravity = np.array([0, 0, 9.81])
+    peak = 0.0
+    for _ in range(40):
+        sim.step([0, 0, 0, 0], 0.1)
+        peak = max(peak, np.linalg.norm(sim.state().accelerometer - gravity))
+    assert sim.state().altitude_m == pytest.approx(1.0, abs=0.05)
+    assert peak < 5.0, "a take-off must not look like a collision to the accelerometer"
+    assert np.linalg.norm(sim.state().velocity) < 0.2
 
 
 def test_cutting_the_motors_drops_the_drone_and_landing_stops_them():

@@ -86,7 +86,7 @@ def test_connects_takes_off_flies_forward_for_two_seconds_and_lands(drone, robot
         assert wait_until(lambda: drone.firmware.counters["pcmd_not_flying"] > 0, 1.0)  # refused on the ground
 
         robot.take_off()
-        hover = fly(robot, HOVER, 1.0)
+        hover = fly(robot, HOVER, 2.0)  # the climb ends at 0.7 m/s; let it settle
         assert robot.airborne and hover["z.pos"] == pytest.approx(1.0, abs=0.12)
         start, image = drone.state().position.copy(), hover["front"]
 
