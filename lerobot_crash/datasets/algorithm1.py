@@ -28,6 +28,11 @@ from lerobot_crash.datasets.labels import LabelingConfig, is_collision
 from lerobot_crash.datasets.localizer import DeadReckoning, Localizer
 
 
+# Below this horizontal specific force (m/s^2, about the hover noise and drag) no direction is read
+# from the accelerometer.
+MIN_PUSH_M_S2 = 0.5
+
+
 class Phase(enum.StrEnum):
     TAKE_OFF = "take_off"
     TURN = "turn"
@@ -55,13 +60,16 @@ class Algorithm1Config:
     back_off: float = 0.2
     back_off_s: float = 1.0
     # Return to the start: speed command (1/s) per metre of position error, capped at 1.5 m/s; the
-    # odometry's bias (up to ~0.5 m/s late in a flight) then leaves at most ~0.3 m of error.
+    # velocity loop's bias (the odometry's, a few cm/s) leaves a few centimetres of error.
     return_gain_per_s: float = 1.5
     return_speed: float = 0.5
     # Algorithm 1's epsilon (m): back at the start, about half a hull length.
     position_tolerance_m: float = 0.3
     # Take-off is over above this altitude (m); the drone climbs to 1 m.
     take_off_altitude_m: float = 0.7
+    # A turn not done after this long (s) is held by something (a half turn takes about 2.5 s at
+    # 100 deg/s): back off from it and start again there.
+    max_turn_s: float = 4.0
     # A straight run with no collision after this long (s) is abandoned (an open door, a long hall).
     max_straight_s: float = 60.0
     # A return that has not reached the start after this long (s), or that hits something on the
@@ -92,10 +100,11 @@ class Algorithm1:
         self.heading = 0.0
         self.pose = (0.0, 0.0, 0.0)  # the localizer's (x, y, yaw)
         self._phase_s = 0.0
-        # What happened, for the caller's counters.
+        # What happened, for the caller's counters: straight runs that hit something, runs abandoned,
+        # and restarts from where the drone was (a return or a turn blocked, or too long).
         self.crashes = 0
         self.abandoned_runs = 0
-        self.returns_given_up = 0
+        self.restarts = 0
         self._away = (-1.0, 0.0)  # back-off direction, body frame
         self._restart_here = False
 
@@ -128,12 +137,16 @@ class Algorithm1:
         elif hit and self.phase in (Phase.TURN, Phase.RETURN):
             # Something is in the way of the turn or of the way home: get off it and start again
             # from there.
-            self.returns_given_up += 1
+            self.restarts += 1
             self._restart_here = True
             self._back_off_from(state, Phase.BACK_OFF)
         elif self.phase is Phase.COLLIDED:
             self._enter(Phase.BACK_OFF)
 
+        if self.phase is Phase.TURN and abs(error) > c.turn_tolerance_rad and self._phase_s >= c.max_turn_s:
+            self.restarts += 1
+            self._restart_here = True
+            self._back_off_from(state, Phase.BACK_OFF)
         if self.phase is Phase.TURN:
             if abs(error) > c.turn_tolerance_rad:
                 return self._out(0.0, 0.0, c.turn_gain * error, dt)
@@ -153,7 +166,7 @@ class Algorithm1:
         distance = math.hypot(x, y)
         arrived = distance <= c.position_tolerance_m
         if self._phase_s >= c.max_return_s and not arrived:
-            self.returns_given_up += 1
+            self.restarts += 1
             self._restart_here = True
         if arrived or self._restart_here:
             if self._restart_here:
@@ -177,8 +190,11 @@ class Algorithm1:
                 or state[STATE_INDEX["battery.pct"]] < c.min_battery_pct)
 
     def _back_off_from(self, state: np.ndarray, phase: Phase) -> None:
-        jolt = np.array([state[STATE_INDEX["x.acc"]], state[STATE_INDEX["y.acc"]]])
-        self._away = tuple(jolt / max(float(np.linalg.norm(jolt)), 1e-9))
+        """Back off along the horizontal specific force: what pushes the drone pushes it away from
+        the obstacle (straight back when the reading is too weak to tell)."""
+        push = np.array([state[STATE_INDEX["x.acc"]], state[STATE_INDEX["y.acc"]]])
+        norm = float(np.linalg.norm(push))
+        self._away = tuple(push / norm) if norm >= MIN_PUSH_M_S2 else (-1.0, 0.0)
         self._enter(phase)
 
     def _choose_direction(self) -> None:

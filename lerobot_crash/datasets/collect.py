@@ -29,6 +29,7 @@ import sys
 import time
 import traceback
 from collections.abc import Callable, Iterator
+from typing import Protocol
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -93,6 +94,9 @@ class CollectConfig:
         if self.crashes_per_world is not None and self.crashes_per_world < 1:
             raise ValueError(f"--crashes_per_world must be at least 1, got {self.crashes_per_world}")
         parse_shard(self.shard)
+        if self.policy is not None and not (Path(self.policy) / "config.json").is_file():
+            raise ValueError(f"--policy {self.policy}: no config.json there; give a saved checkpoint "
+                             "(lerobot-train writes OUTPUT/checkpoints/last/pretrained_model)")
 
 
 class CollectError(RuntimeError):
@@ -161,7 +165,12 @@ def plan_units(cfg: CollectConfig, worlds: list[str]) -> list[Unit]:
 # -- flying ---------------------------------------------------------------------------------------
 
 
-Pilot = Callable[[np.ndarray, np.ndarray], np.ndarray]  # (image, state) -> action
+class Pilot(Protocol):
+    """Flies the runs instead of straight lines: (image, state) -> action, reset before each run."""
+
+    def reset(self) -> None: ...
+
+    def __call__(self, image: np.ndarray, state: np.ndarray) -> np.ndarray: ...
 
 
 def fly(sim, alg: Algorithm1, fps: int, world: str, pilot: Pilot | None = None) -> Iterator[Trajectory]:
@@ -180,6 +189,8 @@ def fly(sim, alg: Algorithm1, fps: int, world: str, pilot: Pilot | None = None) 
         if phase in (Phase.STRAIGHT, Phase.COLLIDED):
             image = sim.render()
             if pilot is not None and phase is Phase.STRAIGHT:
+                if not images:
+                    pilot.reset()
                 action = np.asarray(pilot(image, state), dtype=np.float32)
             images.append(image)
             states.append(state)
@@ -284,9 +295,9 @@ def _flight_rng(cfg: CollectConfig, unit: Unit, flight: int) -> np.random.Genera
 def _make_pilot(cfg: CollectConfig) -> Pilot | None:
     if cfg.policy is None:
         return None
-    from lerobot_crash.datasets.mining import policy_pilot
+    from lerobot_crash.datasets.mining import PolicyPilot
 
-    return policy_pilot(cfg.policy, cfg.fps)
+    return PolicyPilot(cfg.policy)
 
 
 def collect_unit(cfg: CollectConfig, unit: Unit, workdir: Path, labeling: dict,

@@ -43,7 +43,7 @@ def raw_flight(sim, alg) -> list[Frame]:
     frames, state, contact = [], sim.observation_state(), None
     while True:
         action, phase = alg.step(state, 1 / FPS)
-        frames.append(Frame(state, action, phase, contact, sim.state().position.copy(), alg.returns_given_up))
+        frames.append(Frame(state, action, phase, contact, sim.state().position.copy(), alg.restarts))
         if phase is Phase.DONE:
             return frames
         info = sim.step(action, 1 / FPS)

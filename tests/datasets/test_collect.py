@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 from lerobot.datasets.aggregate import aggregate_datasets
 from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
@@ -55,7 +56,8 @@ def test_the_dataset_reads_back_through_lerobot_with_the_schema(collected):
     assert str(item[LABEL_KEY].dtype) == "torch.int64" and str(item[DONE_KEY].dtype) == "torch.bool"
     assert item[LABEL_KEY].item() == 0 and item[DONE_KEY].item() and item[FRAMES_TO_COLLISION_KEY].item() == 0
     assert item["task"] == TASK
-    assert item[IMAGE_KEY].std() > 0.01, "the frames are blank"
+    views = torch.stack([ds[i][IMAGE_KEY] for i in range(0, len(ds), 5)])
+    assert views.std() > 0.05, "the frames are blank"
 
 
 def test_labels_follow_n_plus_and_n_minus_in_every_episode(collected):

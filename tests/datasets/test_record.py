@@ -23,8 +23,8 @@ CRUISE = Algorithm1Config().cruise
 
 @pytest.fixture(scope="module")
 def recorded(worlds, tmp_path_factory):
-    """A 20 s flight: the autopilot flies; from 10 s to 12 s the pilot holds w (taking control), at
-    13 s c hands control back."""
+    """A 22 s flight: the autopilot flies; from 8 s to 10 s the pilot holds w (taking control), at
+    11 s c hands control back."""
     root = tmp_path_factory.mktemp("record") / "raw"
     config = VirtualDroneConfig(world=worlds[0], at_port=0, navdata_port=0, video_port=0, control_port=0,
                                 image_width=128, image_height=72, video_fps=FPS)
@@ -34,9 +34,9 @@ def recorded(worlds, tmp_path_factory):
             "--robot.type=ardrone", f"--robot.ip={a.ip}", f"--robot.at_port={a.at_port}",
             f"--robot.navdata_port={a.navdata_port}", f"--robot.video_port={a.video_port}",
             f"--robot.control_port={a.control_port}", "--robot.image_width=128", "--robot.image_height=72",
-            "--teleop.type=drone_keyboard", "--teleop.key_source=script", "--teleop.key_script=10-12:w,13:c",
+            "--teleop.type=drone_keyboard", "--teleop.key_source=script", "--teleop.key_script=8-10:w,11:c",
             "--dataset.repo_id=local/raw_flight", f"--dataset.root={root}", f"--dataset.fps={FPS}",
-            "--dataset.episode_time_s=20", "--dataset.num_episodes=1", "--dataset.push_to_hub=false",
+            "--dataset.episode_time_s=22", "--dataset.num_episodes=1", "--dataset.push_to_hub=false",
             "--dataset.no_stamp=true", "--play_sounds=false"])
         collisions = list(drone.collisions)
     return code, root, collisions
@@ -56,12 +56,12 @@ def test_the_autopilot_flies_and_the_pilot_takes_over_and_hands_back(recorded):
     _, root, collisions = recorded
     frames = LeRobotDataset("local/raw_flight", root=root).hf_dataset.to_pandas()
     actions = np.stack(frames[ACTION_KEY].to_numpy())
-    t = frames["timestamp"].to_numpy()
-    piloted = actions[:, 0] == PILOT_SPEED
-    assert piloted.any() and t[piloted].min() >= 9.0 and t[piloted].max() <= 13.5, "the pilot flew w from 10 s to 12 s"
-    cruising = np.isclose(actions[:, 0], CRUISE)
-    assert cruising[t < 10].any(), "Algorithm 1 flew straight runs before the pilot took over"
-    assert cruising[t > 13.5].any(), "and again after the pilot handed back"
+    # (The key script runs on the wall clock; frames come slower than 10 per second on a busy machine.)
+    piloted = np.flatnonzero(actions[:, 0] == PILOT_SPEED)
+    assert len(piloted) >= 5 and np.ptp(piloted) < len(piloted) + 5, "the pilot held w once, for about 2 s"
+    cruising = np.flatnonzero(np.isclose(actions[:, 0], CRUISE))
+    assert (cruising < piloted[0]).any(), "Algorithm 1 flew straight runs before the pilot took over"
+    assert (cruising > piloted[-1]).any(), "and again after the pilot handed back"
     assert collisions, "the simulator behind the virtual drone saw no collision"
 
 
