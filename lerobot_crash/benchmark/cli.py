@@ -59,8 +59,8 @@ def main(argv: list[str] | None = None) -> int:
                         "pretrained_model folder); without it the depth row is left out")
     parser.add_argument("--out", required=True, help="output folder: table.md, table.json, figure6_*.png, "
                         "eval/ (lerobot-eval outputs and logs), flights/ (every run's path)")
-    parser.add_argument("--worlds", nargs="+", default=list(TEST_WORLDS), help="built-in worlds to fly "
-                        "(default: the six test worlds)")
+    parser.add_argument("--worlds", nargs="*", default=list(TEST_WORLDS), help="built-in worlds to fly "
+                        "(default: the six test worlds; none with --world-file alone)")
     parser.add_argument("--world-file", action="append", default=[], metavar="FILE",
                         help="a floor-plan file to fly as an extra world (repeatable)")
     parser.add_argument("--methods", nargs="+", choices=[m.policy_type for m in METHODS],
@@ -93,6 +93,8 @@ def main(argv: list[str] | None = None) -> int:
     except FloorPlanError as exc:
         parser.error(str(exc))
     worlds = list(sources)
+    if not worlds:
+        parser.error("no world to fly: give --worlds and/or --world-file")
     methods = [m for m in METHODS if m.policy_type in args.methods]
     if DEPTH_PREDICTION in methods and not args.depth_policy:
         print("[benchmark] no --depth-policy: the depth prediction row is left out", file=sys.stderr)

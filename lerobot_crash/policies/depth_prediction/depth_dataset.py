@@ -1,8 +1,8 @@
 """The depth baseline's training data: RGB-D pairs from the training worlds, as a LeRobotDataset.
 
 A depth network like the paper's (Eigen et al.) learns from a depth sensor's frames, and those
-sensors see through glass. So the labels here are the simulator's `render_depth()`, which is
-transparent to glass panes, at half the RGB resolution. Each frame comes from the drone hovering at
+sensors see through glass. So the labels here are the simulator's metric depth with glass panes
+transparent to it (`sensor_depth`), at half the RGB resolution. Each frame comes from the drone hovering at
 a random place and heading in a training world's free space (at least 0.3 m from everything, reachable
 from the world's first start pose); one episode holds one world's frames.
 
@@ -53,6 +53,18 @@ def half_resolution_nearest(depth: np.ndarray) -> np.ndarray:
     return blocks.min(axis=(1, 3))[..., None].astype(np.float32)
 
 
+def sensor_depth(sim: Simulator) -> np.ndarray:
+    """(H, W) metric depth (m) of the front camera as a structured-light or stereo sensor reads it:
+    straight through glass panes (the scene's `glass:*` geoms are hidden while it is rendered)."""
+    panes = [i for i in range(sim.model.ngeom) if sim.model.geom(i).name.startswith("glass:")]
+    colours = sim.model.geom_rgba[panes].copy()
+    sim.model.geom_rgba[panes, 3] = 0.0  # MuJoCo draws no geom whose alpha is 0
+    try:
+        return sim.render_depth()
+    finally:
+        sim.model.geom_rgba[panes] = colours
+
+
 def free_places(plan, rng: np.random.Generator, n: int) -> list[StartPose]:
     """n random places and headings in the plan's free space, reachable from its first start pose."""
     grid = ClearanceMap(plan)
@@ -98,7 +110,7 @@ def record_depth_dataset(
         try:
             for place in free_places(plan, rng, n):
                 sim.reset(place, airborne=True)
-                dataset.add_frame({IMAGE_KEY: sim.render(), DEPTH_KEY: half_resolution_nearest(sim.render_depth()),
+                dataset.add_frame({IMAGE_KEY: sim.render(), DEPTH_KEY: half_resolution_nearest(sensor_depth(sim)),
                                    "action": hover, "task": plan.name})
         finally:
             sim.close()
