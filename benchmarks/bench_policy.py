@@ -2,6 +2,9 @@
 
     .venv/bin/python benchmarks/bench_policy.py [--threads 2] [--repeats 30]
 
+On a machine whose cores other programs share, run it with OMP_WAIT_POLICY=PASSIVE: torch's OpenMP
+threads otherwise spin for each other and a 2-thread step can take 30x longer.
+
 `select_action` gets what the drone's camera gives (640x360 RGB in [0, 1], normalised as the
 preprocessor does) for 1 and 8 environments: three crops per environment in one forward pass.
 The controller's own share (Algorithm 2 on the probabilities) is timed apart. Training samples/s is
@@ -12,6 +15,7 @@ Backbones start from random weights (speed does not depend on them).
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 
@@ -30,8 +34,8 @@ CASES = [
     ("alexnet", (224, 224)),
     ("resnet18", (224, 224)),
     ("mobilenet_v3_small", (224, 224)),
-    ("resnet18", (96, 96)),
-    ("mobilenet_v3_small", (96, 96)),
+    ("resnet18", (72, 72)),
+    ("mobilenet_v3_small", (72, 72)),  # docs/policy.md's fast preset
 ]
 
 
@@ -104,7 +108,9 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     torch.manual_seed(0)
-    print(f"torch {torch.__version__}, {args.threads} threads, camera frame {FRAME[2]}x{FRAME[1]}")
+    wait_policy = os.environ.get("OMP_WAIT_POLICY", "unset")
+    print(f"torch {torch.__version__}, {args.threads} threads, OMP_WAIT_POLICY={wait_policy}, "
+          f"camera frame {FRAME[2]}x{FRAME[1]}, load average {os.getloadavg()[0]:.1f}")
     print(
         f"{'backbone':<20}{'input':>9}{'act b=1 ms':>12}{'act b=8 ms':>12}"
         f"{'ctrl b=8 ms':>13}{'train smp/s':>13}{'b=1 < 33 ms':>13}"

@@ -1,9 +1,9 @@
 """torchvision classifiers with their last layer replaced by a randomly initialised two-way one.
 
 The paper (section III-C) starts from ImageNet-pretrained AlexNet and draws only the last fully
-connected layer from a Gaussian. ImageNet weights cannot be downloaded everywhere: torchvision reads
-them from the torch hub cache, and a missing file is reported with where to put it instead of a
-network error.
+connected layer from a Gaussian. ImageNet weights are read from the torch hub cache, never fetched
+(many robots and clusters have no internet): a missing file is reported with where to put it and how
+to train from scratch instead, not as a network error mid-run.
 """
 
 from __future__ import annotations
@@ -63,8 +63,8 @@ def make_backbone(backbone: str, pretrained_weights: str | None, num_classes: in
         if not checkpoint.is_file():
             url = torchvision.models.get_weight(pretrained_weights).url
             raise FileNotFoundError(
-                f"The ImageNet weights {pretrained_weights} are not in the torch hub cache and cannot be "
-                f"downloaded here. Put {url} at {checkpoint} (torch.hub.get_dir() is "
+                f"The ImageNet weights {pretrained_weights} are not in the torch hub cache, and this policy "
+                f"does not download them. Put {url} at {checkpoint} (torch.hub.get_dir() is "
                 f"{torch.hub.get_dir()}; set TORCH_HOME to move it), or train from scratch with "
                 "--policy.pretrained_backbone_weights=null."
             )

@@ -1,10 +1,11 @@
 """Held-out accuracy of a trained crash classifier, on episodes its training never saw.
 
 lerobot-train logs `accuracy_positive` / `accuracy_negative` on the training batches and, with
-`--dataset.eval_split` and `--eval_steps`, only a loss on the held-out episodes. This reads a
-checkpoint's `train_config.json`, rebuilds exactly the split LeRobot trained with (its own
-`make_train_eval_datasets`), or takes the episodes to judge, and reports per-class accuracy of
-P(S) > 0.5 on the full image:
+`--dataset.eval_split` and `--eval_steps`, only `eval_loss` on the held-out episodes: the mean of
+per-batch losses over batches of consecutive frames, so a batch of one class weighs as much as a
+mixed one. This reads a checkpoint's `train_config.json`, rebuilds exactly the split LeRobot trained
+with (its own `make_train_eval_datasets`), or takes the episodes to judge, and reports per-class
+accuracy of P(S) > 0.5 on the full image and the NLL over all labelled frames:
 
     python -m lerobot_crash.policies.crash_classifier.evaluation \
         --policy.path=outputs/train/crash/checkpoints/last/pretrained_model
