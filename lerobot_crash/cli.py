@@ -15,6 +15,7 @@ COMMANDS: dict[str, str] = {
     "push": "lerobot_crash.datasets.push:main",
     "record": "lerobot_crash.datasets.record:main",
     "benchmark": "lerobot_crash.benchmark.cli:main",
+    "demo": "lerobot_crash.demo:main",
 }
 
 USAGE = "usage: lerobot-crash <verb> [--help]\n\nverbs:\n" + "\n".join(f"  {v}" for v in COMMANDS)
