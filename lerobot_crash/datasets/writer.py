@@ -121,7 +121,7 @@ def write_episode_columns(root: Path, episodes: list[dict]) -> None:
 
 def read_episode_columns(root: Path) -> pd.DataFrame:
     """episode_index, length and EPISODE_COLUMNS of every episode (missing columns read as unknown)."""
-    frames = [pd.read_parquet(p) for p in sorted((root / "meta" / "episodes").glob("chunk-*/file-*.parquet"))]
+    frames = [pd.read_parquet(p) for p in sorted((Path(root) / "meta" / "episodes").glob("chunk-*/file-*.parquet"))]
     df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=["episode_index", "length"])
     for column in EPISODE_COLUMNS:
         if column not in df:
