@@ -18,7 +18,6 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
 
 from lerobot_crash.datasets.algorithm1 import Algorithm1
 from lerobot_crash.datasets.collect import CollectConfig, collect, fly

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import draccus
+import httpx
 import numpy as np
 from lerobot.datasets.lerobot_dataset import LeRobotDataset
 from lerobot.datasets.video_utils import decode_video_frames
@@ -86,7 +87,10 @@ def label(cfg: LabelConfig) -> dict:
     if out.exists():
         raise LabelError(f"{out} already exists: choose a new directory for --out")
     quiet_video_logs()
-    raw = LeRobotDataset(cfg.repo_id or "local/raw_flights", root=cfg.root)
+    try:
+        raw = LeRobotDataset(cfg.repo_id or "local/raw_flights", root=cfg.root)
+    except (OSError, httpx.HTTPError) as exc:  # offline, unreachable, not found, not allowed
+        raise LabelError(f"cannot read the raw flights {cfg.repo_id or cfg.root}: {type(exc).__name__}: {exc}") from None
     _check_raw(raw)
     fps = raw.fps
     labeling = cfg.labeling.info(fps, [cfg.world])

@@ -117,3 +117,12 @@ def test_a_recording_of_another_robot_is_refused(tmp_path):
     ds.finalize()
     with pytest.raises(LabelError, match="must have the AR.Drone's names"):
         label(LabelConfig(root=tmp_path / "arm", out=tmp_path / "out"))
+
+
+def test_raw_flights_on_an_unreachable_hub_are_a_clear_error(tmp_path, monkeypatch):
+    from huggingface_hub import constants
+
+    monkeypatch.setattr(constants, "HF_HUB_OFFLINE", True)
+    with pytest.raises(LabelError, match="cannot read the raw flights someone/raw_flights: OfflineModeIsEnabled"):
+        label(LabelConfig(repo_id="someone/raw_flights", out=tmp_path / "crashes"))
+    assert not (tmp_path / "crashes").exists()
