@@ -183,7 +183,6 @@ def build_mjcf(plan: FloorPlan, drone: DroneParams, image_width: int, image_heig
     <global offwidth="{image_width}" offheight="{image_height}"/>
     <quality offsamples="0" shadowsize="0" numslices="10" numstacks="4" numquads="1"/>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.25 0.25 0.25" specular="0 0 0"/>
-    <map znear="0.02" zfar="60"/>
   </visual>
   <asset>
     {"".join(assets.lines)}

@@ -36,6 +36,9 @@ ACTION_NAMES = ("x.vel", "y.vel", "z.vel", "yaw.vel")
 
 # A tilt beyond this (rad) is a flip: the AR.Drone's firmware cuts the motors ("cannot recover").
 FLIP_TILT_RAD = math.radians(70)
+# Camera clip planes (m).
+NEAR_CLIP_M = 0.01
+FAR_CLIP_M = 100.0
 # Below this altitude (m) while flying, the drone has been knocked to the floor.
 FLOOR_ALTITUDE_M = 0.2
 
@@ -93,6 +96,10 @@ class Simulator:
         xml = build_mjcf(plan, self.drone, self.config.image_width, self.config.image_height,
                          self.config.physics_dt)
         self.model = mujoco.MjModel.from_xml_string(xml)
+        # MuJoCo's clip planes are fractions of the model's extent: set them in metres, close enough
+        # for a camera a few centimetres from a wall and far enough for the longest corridor.
+        self.model.vis.map.znear = NEAR_CLIP_M / self.model.stat.extent
+        self.model.vis.map.zfar = FAR_CLIP_M / self.model.stat.extent
         self.data = mujoco.MjData(self.model)
         self._body = self.model.body(DRONE_BODY).id
         self._hull = self.model.geom(HULL_GEOM).id

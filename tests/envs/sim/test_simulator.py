@@ -221,3 +221,17 @@ def test_a_hit_that_knocks_the_drone_over_cannot_be_recovered():
     sim.data.qvel[sim._qvel + 3] = 40.0  # a hard knock: spinning about the roll axis
     sim.step([0, 0, 0, 0], 1.0)
     assert sim.cannot_recover and not sim.flying
+
+
+@pytest.mark.parametrize("gap_m", [0.3, 0.1])
+def test_a_wall_just_in_front_of_the_camera_is_seen_not_clipped_away(gap_m):
+    plan = load_world("hallway")  # 30 m long: MuJoCo's own clip planes scale with that
+    sim = Simulator(plan, SimConfig(image_width=64, image_height=36))
+    nose = DroneParams().hull_size_m[0] / 2
+    wall_face = 30 - 0.075
+    sim.reset(StartPose(at=(wall_face - nose - gap_m, 0.0), yaw=0.0))
+    image = sim.render()
+    depth = sim.render_depth()
+    assert image.mean() > 20, "the wall came out black"
+    assert np.median(depth) == pytest.approx(gap_m + 0.01, abs=0.05)
+    sim.close()
