@@ -40,6 +40,9 @@ CLASSIFIER_PRESET = (
 # The depth network is small already (0.2 M weights).
 DEPTH_PRESET = ("--batch_size=32", "--num_workers=1")
 # lerobot-train's and the benchmark's lines worth showing while a stage runs.
+# A progress bar (tqdm) is shown at most this often (s), and when it completes.
+_BAR = re.compile(r"(?P<done>\d+)/(?P<total>\d+) \[")
+_BAR_PERIOD_S = 30.0
 _PROGRESS = re.compile(r"step:\S+ .*loss.*|\[benchmark\].*|\[depth dataset\].*|\S+: \d+ crashes, .* frames.*|End of training")
 
 
@@ -53,17 +56,23 @@ def run_stage(command: Sequence[str], log_path: Path, show: Callable[[str], None
     """Run a stage's command with ``threads`` torch threads, its whole output into the log and its
     progress lines to ``show``."""
     log_path.parent.mkdir(parents=True, exist_ok=True)
-    env = {**os.environ, "OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads)}
+    # PASSIVE: idle OpenMP threads sleep instead of spinning on cores another stage needs.
+    env = {**os.environ, "OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads), "OMP_WAIT_POLICY": "PASSIVE"}
     with open(log_path, "w") as log:
         process = subprocess.Popen(list(command), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                    bufsize=1, env=env)
         assert process.stdout is not None
+        last_bar = 0.0
         for line in process.stdout:
             log.write(line)
             for part in line.rstrip("\n").split("\r"):
                 found = _PROGRESS.search(part)
+                bar = _BAR.search(part)
                 if found:
                     show(part[found.start():].strip())
+                elif bar and (time.monotonic() - last_bar > _BAR_PERIOD_S or bar["done"] == bar["total"]):
+                    last_bar = time.monotonic()
+                    show(part.strip())
         code = process.wait()
     if code != 0:
         tail = "\n".join(log_path.read_text(errors="replace").splitlines()[-20:])

@@ -31,6 +31,8 @@ OBSTACLE_COLORS = {
 }
 # Trajectory colour per method, shared by every world's plot (Figure 6 of the paper).
 METHOD_COLORS = ("#2ca02c", "#1f77b4", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf")
+# How a drawn flight ended: a cross for a collision, a ring for a small loop.
+_END_MARKERS = {"collision": "x", "small_loop": "o"}
 # Line width (points) of a wall per metre of its real thickness, so thick walls look thick.
 _POINTS_PER_METRE = 12.0
 
@@ -86,17 +88,19 @@ def draw_floorplan(plan: FloorPlan, ax: Axes | None = None, poses: bool = True) 
 
 
 def draw_trajectories(ax: Axes, trajectories: Sequence[dict], color: str, label: str | None = None) -> Axes:
-    """Draw flights over a map: each trajectory is ``{"xy": [[x, y], ...], "collided": bool}``.
+    """Draw flights over a map: each trajectory is ``{"xy": [[x, y], ...], "end_reason": str}``.
 
-    A flight that ended in a collision gets a cross where it ended; one label per method."""
+    Where a flight ended in a collision it gets a cross, where it ended spinning on the spot
+    ("small_loop") a ring; one legend label per method."""
     for i, trajectory in enumerate(trajectories):
         xy = np.asarray(trajectory["xy"], dtype=float).reshape(-1, 2)
         if len(xy) == 0:
             continue
         ax.plot(xy[:, 0], xy[:, 1], color=color, lw=1.2, alpha=0.85, zorder=5,
                 label=label if i == 0 else None)
-        if trajectory.get("collided"):
-            ax.plot([xy[-1, 0]], [xy[-1, 1]], "x", color=color, ms=7, mew=2, zorder=7)
+        end = trajectory.get("end_reason")
+        if end in _END_MARKERS:
+            ax.plot([xy[-1, 0]], [xy[-1, 1]], _END_MARKERS[end], color=color, mfc="none", ms=7, mew=2, zorder=7)
     return ax
 
 
@@ -104,10 +108,12 @@ def save_figure(ax: Axes, path: str | Path, legend: bool = False) -> Path:
     """Write the figure that holds ``ax`` to ``path`` (format from the suffix: .png, .pdf, .svg)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    if legend and ax.get_legend_handles_labels()[0]:
-        ax.legend(loc="best", fontsize=8, framealpha=0.85)
     figure = ax.get_figure()
     figure.tight_layout()
+    if legend and ax.get_legend_handles_labels()[0]:
+        # Below the figure, so it never hides a flight.
+        figure.legend(*ax.get_legend_handles_labels(), loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=2,
+                      fontsize=8, frameon=False)
     figure.savefig(path, dpi=130, bbox_inches="tight")
     return path
 

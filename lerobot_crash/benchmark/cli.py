@@ -12,6 +12,7 @@ from pathlib import Path
 from lerobot_crash.benchmark.methods import BEST_STRAIGHT, DEPTH_PREDICTION, LEARNED, MAP_ORACLE, METHODS, write_baseline_checkpoint
 from lerobot_crash.benchmark.report import Cell, write_report
 from lerobot_crash.benchmark.runner import EvalJob, run_all
+from lerobot_crash.envs.configs import CrashIndoorEnvConfig
 from lerobot_crash.envs.sim import TEST_WORLDS, FloorPlanError, load_world
 
 # Jobs start longest first so that the last ones to finish are short: the oracle flies whole
@@ -121,10 +122,12 @@ def main(argv: list[str] | None = None) -> int:
     cells = {key: Cell(error=str(value)) if isinstance(value, Exception) else Cell(tuple(value))
              for key, value in results.items()}
     headings = ({w: best_straight_headings(sources[w]) for w in worlds} if BEST_STRAIGHT in methods else {})
+    env = CrashIndoorEnvConfig()
     protocol = {
         "description": (f"{args.episodes} runs per world from start poses 0-4 (lerobot-eval seeds 1000+), "
                         f"{args.fps} Hz control, {args.battery_s:g} s battery; a run ends on a collision, a small "
-                        "loop (a 360 deg turn inside a 1 m disc within 20 s) or the battery."),
+                        f"loop (a {env.loop_turn_deg:g} deg turn without leaving a {env.loop_radius_m:g} m disc "
+                        f"within {env.loop_window_s:g} s) or the battery."),
         "episodes": args.episodes, "fps": args.fps, "battery_s": args.battery_s,
         "world_sources": sources,
         "checkpoints": {k: str(v) for k, v in checkpoints.items()},

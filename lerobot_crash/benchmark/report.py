@@ -146,7 +146,7 @@ def write_report(out: Path, methods: Sequence[Method], worlds: Sequence[str], ce
     }, indent=2))
     figures = []
     for world in worlds:
-        flights = [(m.label, [{"xy": r.xy, "collided": r.end_reason == "collision"} for r in cell.runs])
+        flights = [(m.label, [{"xy": r.xy, "end_reason": r.end_reason} for r in cell.runs])
                    for m in methods if (cell := cells.get((m.policy_type, world))) is not None and not cell.error]
         figures.append(save_trajectory_map(load_world(protocol["world_sources"][world]), flights,
                                            out / f"figure6_{world}.png"))

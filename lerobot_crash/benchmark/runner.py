@@ -96,7 +96,8 @@ def run_job(job: EvalJob, episodes: int, fps: int, battery_s: float, threads: in
         if folder.exists():
             shutil.rmtree(folder)
     job.eval_dir.mkdir(parents=True)
-    env = {**os.environ, "OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads)}
+    # PASSIVE: idle OpenMP threads sleep instead of spinning on cores the other jobs need.
+    env = {**os.environ, "OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads), "OMP_WAIT_POLICY": "PASSIVE"}
     with open(job.log_path, "w") as log:
         done = subprocess.run(lerobot_eval_command(job, episodes, fps, battery_s), stdout=log,
                               stderr=subprocess.STDOUT, env=env)
