@@ -14,13 +14,15 @@ class Method:
     label: str  # the row of our table
     paper_row: str  # the row of the paper's table it is compared with
     trained: bool  # whether its checkpoint comes from lerobot-train (else the benchmark writes one)
+    looks: bool  # whether it reads the camera (else its runs are flown without rendering)
 
 
-BEST_STRAIGHT = Method("best_straight", "Best straight (oracle heading)", paper.BEST_STRAIGHT, trained=False)
-DEPTH_PREDICTION = Method("depth_prediction", "Depth prediction", paper.DEPTH_PREDICTION, trained=True)
-LEARNED = Method("crash_classifier", "Learned policy (crash classifier)", paper.OUR_METHOD, trained=True)
+BEST_STRAIGHT = Method("best_straight", "Best straight (oracle heading)", paper.BEST_STRAIGHT, trained=False,
+                       looks=False)
+DEPTH_PREDICTION = Method("depth_prediction", "Depth prediction", paper.DEPTH_PREDICTION, trained=True, looks=True)
+LEARNED = Method("crash_classifier", "Learned policy (crash classifier)", paper.OUR_METHOD, trained=True, looks=True)
 MAP_ORACLE = Method("map_oracle", "Map oracle (privileged: knows map and pose; stands in for the human)",
-                    paper.HUMAN, trained=False)
+                    paper.HUMAN, trained=False, looks=False)
 # Table order, as the paper's rows.
 METHODS = (BEST_STRAIGHT, DEPTH_PREDICTION, LEARNED, MAP_ORACLE)
 

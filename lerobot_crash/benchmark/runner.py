@@ -71,6 +71,7 @@ def lerobot_eval_command(job: EvalJob, episodes: int, fps: int, battery_s: float
         f"--env.fps={fps}",
         f"--env.battery_s={battery_s}",
         f"--env.trajectory_dir={job.flights_dir}",
+        f"--env.camera={'true' if job.method.looks else 'false'}",
         f"--eval.n_episodes={episodes}",
         f"--eval.batch_size={episodes}",
         # The benchmark runs jobs side by side, one core each: worker processes would only add

@@ -52,6 +52,9 @@ class CrashIndoorEnvConfig(EnvConfig):
     trajectory_dir: str | None = None
     # `render()` returns the front camera, for lerobot-eval's videos.
     render_mode: str = "rgb_array"
+    # Render the front camera; false leaves the pixels black, for policies that never look (the
+    # privileged baselines), whose flights it does not change, at a fraction of the cost.
+    camera: bool = True
     features: dict[str, PolicyFeature] = field(default_factory=dict)
     features_map: dict[str, str] = field(
         default_factory=lambda: {
@@ -104,6 +107,7 @@ class CrashIndoorEnvConfig(EnvConfig):
             "loop_turn_deg": self.loop_turn_deg,
             "trajectory_dir": self.trajectory_dir,
             "render_mode": self.render_mode,
+            "camera": self.camera,
             "max_episode_steps": self.episode_length,
         }
 

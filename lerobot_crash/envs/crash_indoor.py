@@ -94,7 +94,9 @@ class CrashIndoorEnv(gym.Env):
     `loop_window_s`, `loop_radius_m`, `loop_turn_deg`, `trajectory_dir` (when set, every finished
     flight is written there as `<world>_seed<seed>.json`: start pose, the true x, y of every step,
     distance, time and why it ended; the benchmark draws its maps from these), `render_mode`
-    (`"rgb_array"`: `render()` returns the last front-camera frame, for LeRobot's eval videos).
+    (`"rgb_array"`: `render()` returns the last front-camera frame, for LeRobot's eval videos),
+    `camera` (False leaves `pixels` black and skips rendering: for policies that never look, which
+    then fly exactly as they would with it).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -111,6 +113,7 @@ class CrashIndoorEnv(gym.Env):
         loop_turn_deg: float = 360.0,
         trajectory_dir: str | None = None,
         render_mode: str | None = "rgb_array",
+        camera: bool = True,
     ):
         if fps <= 0:
             raise ValueError(f"fps must be a positive control rate in Hz, got {fps}")
@@ -129,6 +132,7 @@ class CrashIndoorEnv(gym.Env):
         self.loop_turn_rad = math.radians(loop_turn_deg)
         self.trajectory_dir = Path(trajectory_dir) if trajectory_dir else None
         self.render_mode = render_mode
+        self.camera = camera
         self.metadata = {**self.metadata, "render_fps": fps}
         self.sim = Simulator(self.plan, SimConfig(image_width=observation_width, image_height=observation_height),
                              DroneParams(battery_life_s=battery_s))
@@ -144,6 +148,7 @@ class CrashIndoorEnv(gym.Env):
                                             dtype=np.float32),
         })
         self._frame: np.ndarray | None = None
+        self._black = np.zeros((observation_height, observation_width, 3), dtype=np.uint8)
 
     # LeRobot's rollout passes the task to the policy; here it names the building (a world name or
     # a floor-plan file), which is what the privileged baselines need to know.
@@ -223,7 +228,7 @@ class CrashIndoorEnv(gym.Env):
         return False
 
     def _observation(self) -> dict[str, Any]:
-        self._frame = self.sim.render()
+        self._frame = self.sim.render() if self.camera else self._black
         state = self.sim.state()
         return {
             "pixels": {"front": self._frame},

@@ -184,6 +184,20 @@ def test_a_finished_run_stays_finished_in_the_batch(corridor, tmp_path):
     vec.close()
 
 
+def test_without_the_camera_the_flight_is_the_same_and_the_pixels_black(corridor):
+    """For policies that never look: no rendering, and not one difference in the flight."""
+    poses = {}
+    for camera in (True, False):
+        env = CrashIndoorEnv(corridor, camera=camera)
+        env.reset(seed=3)
+        for k in range(15):
+            obs, *_ = env.step(np.array([0.6, 0.0, 0.0, 0.3 * math.sin(k / 3)], dtype=np.float32))
+        poses[camera] = obs["environment_state"]
+        assert obs["pixels"]["front"].any() == camera
+        env.close()
+    np.testing.assert_array_equal(poses[True], poses[False])
+
+
 def test_bad_arguments_say_what_is_wrong():
     with pytest.raises(FloorPlanError, match="unknown world 'atlantis'"):
         CrashIndoorEnv("atlantis")
