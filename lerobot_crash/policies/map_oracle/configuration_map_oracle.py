@@ -30,9 +30,9 @@ class MapOracleConfig(PreTrainedConfig):
     )
     # Grid cell size (m) of the planner's map of the floor plan.
     grid_resolution_m: float = 0.1
-    # Paths keep the drone's centre this far (m) from everything: the hull's half-diagonal
-    # (0.34 m) plus 6 cm.
-    min_clearance_m: float = 0.4
+    # Paths keep the drone's centre this far (m) from everything: the hull's half-diagonal (0.34 m)
+    # plus 1 cm, so it clears whichever way it faces; a gap of 0.7 m is a way through.
+    min_clearance_m: float = 0.35
     # Below this clearance (m) a path costs more, so it keeps to the middle of a 2 m corridor.
     preferred_clearance_m: float = 1.0
     # Forward command on a straight: 0.4 x 3 m/s = 1.2 m/s, a careful indoor pilot's speed.

@@ -98,7 +98,7 @@ class MapOraclePolicy(PreTrainedPolicy):
         return self._maps[world]
 
     def plan(self, world: str, xy: np.ndarray) -> np.ndarray | None:
-        """Path (m) from xy to the reachable place farthest from it, or None if the drone is boxed in."""
+        """Path (m) from xy to the reachable place farthest from it, or None if there is no place to go."""
         grid = self.map_of(world)
         c = self.config
         start = grid.cell(xy)
@@ -115,8 +115,9 @@ class MapOraclePolicy(PreTrainedPolicy):
         reachable = np.isfinite(cost)
         roomy = grid.clearance >= min(c.preferred_clearance_m, 0.8 * float(grid.clearance[reachable].max()))
         goal = np.unravel_index(int(np.argmax(np.where(reachable & roomy, cost, -1.0))), cost.shape)
-        path = grid.path_to(previous, goal)
-        return np.vstack([xy[None], path]) if len(path) > 1 else None
+        if np.linalg.norm(grid.point(goal) - xy) < 2 * c.goal_tolerance_m:
+            return None  # nowhere to go: hover rather than turn on the spot
+        return np.vstack([xy[None], grid.path_to(previous, goal)])
 
     def _act(self, i: int, world: str, pose: np.ndarray) -> np.ndarray:
         c = self.config
