@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
-from baseline_flights import fly, pillar_in_corridor, ring
+from baseline_flights import fly, pillar_in_corridor, ring, write_plan
 
 from lerobot.configs import FeatureType, PolicyFeature
 
@@ -53,6 +53,14 @@ def test_it_patrols_the_ring_for_a_whole_battery_without_crashing(tmp_path):
     assert np.linalg.norm(xy - (4.5, 4.5), axis=1).min() < 1.0
     assert np.all(np.maximum(np.abs(xy[:, 0]), np.abs(xy[:, 1])) > 3.0)  # never in the block
     assert record["distance_m"] > 20.0
+
+
+def test_with_nowhere_to_go_it_hovers_instead_of_spinning(tmp_path):
+    closet = write_plan(tmp_path, "closet", [((-0.8, -0.8), (0.8, -0.8), (0.8, 0.8), (-0.8, 0.8))], [(0.0, 0.0, 0.0)] * 5)
+    policy = MapOraclePolicy(MapOracleConfig(device="cpu", input_features=dict(FEATURES), output_features=dict(ACTION)))
+    _, [record] = fly(policy, closet, tmp_path, battery_s=20.0)
+    assert record["end_reason"] == "battery"  # not a small loop, not a wall
+    assert record["distance_m"] < 1.0
 
 
 def test_it_needs_the_true_pose_and_the_building():

@@ -44,6 +44,7 @@ def true_poses(batch: dict[str, Any], policy: str) -> np.ndarray:
 class _Route:
     path: np.ndarray  # (N, 2) m
     index: int = 0  # the path point the drone has reached
+    hold: bool = False  # nowhere to go: hold path[0]
 
 
 @dataclass
@@ -123,7 +124,7 @@ class MapOraclePolicy(PreTrainedPolicy):
         c = self.config
         xy, yaw = pose[:2], float(pose[3])
         route = self._routes[i]
-        if route is not None:
+        if route is not None and not route.hold:
             ahead = np.linalg.norm(route.path[route.index:] - xy, axis=1)
             nearest = int(np.argmin(ahead[: max(2, int(3.0 / c.grid_resolution_m))]))
             off_path = ahead[nearest] > c.replan_distance_m
@@ -134,27 +135,12 @@ class MapOraclePolicy(PreTrainedPolicy):
                 route.index += nearest
         if route is None:
             path = self.plan(world, xy)
-            if path is None:
-                return np.zeros(4)
-            route = self._routes[i] = _Route(path)
-        path, k = route.path, route.index
-        grid = self.map_of(world)
-        # Slow down where the next 2 m of path are tight: a narrow gap needs the drone on the path,
-        # and it answers a command in about half a second.
-        upcoming = path[k: k + max(2, int(2.0 / c.grid_resolution_m))]
-        tightest = min(grid.clearance_at(p) for p in upcoming)
-        room = float(np.clip((tightest - c.min_clearance_m) / (c.preferred_clearance_m - c.min_clearance_m),
-                             0.25, 1.0))
-        # The carrot: the path point lookahead_m further along the path than the drone's place on it.
-        carrot = path[min(len(path) - 1, k + max(1, int(round(c.lookahead_m / c.grid_resolution_m))))]
-        along = carrot - path[k]
-        along = along / max(float(np.linalg.norm(along)), 1e-9)
-        heading_error = math.remainder(math.atan2(along[1], along[0]) - yaw, 2 * math.pi)
-        to_goal = float(np.linalg.norm(path[-1] - xy))
-        # The drone can slide sideways: fly along the path and back onto it (world frame).
-        speed = (c.speed * self.max_speed_mps * room * min(1.0, to_goal / c.lookahead_m)
-                 * max(0.0, math.cos(heading_error)) ** 2)
-        wanted = speed * along + c.cross_track_gain * (path[k] - xy)
+            # Nowhere to go: hold this place (turning on the spot would be a small loop).
+            route = self._routes[i] = _Route(path) if path is not None else _Route(xy[None].copy(), hold=True)
+        if route.hold:
+            wanted, heading_error = c.cross_track_gain * (route.path[0] - xy), 0.0
+        else:
+            wanted, heading_error = self._follow(world, route, xy, yaw)
         forward_axis, left_axis = np.array([math.cos(yaw), math.sin(yaw)]), np.array([-math.sin(yaw), math.cos(yaw)])
         # What the drone's own velocity loop cannot see: its optical-flow odometry drifts (in the
         # body frame, so the offset turns with the drone), and it flies a little off what it is
@@ -170,3 +156,26 @@ class MapOraclePolicy(PreTrainedPolicy):
         left = wanted @ left_axis + tracker.drift[1]
         return np.clip([forward / self.max_speed_mps, left / self.max_speed_mps, 0.0, c.yaw_gain * heading_error],
                        -1.0, 1.0)
+
+    def _follow(self, world: str, route: _Route, xy: np.ndarray, yaw: float) -> tuple[np.ndarray, float]:
+        """The world-frame velocity (m/s) that flies along the route and back onto it, and the
+        heading error (rad) to the route's direction."""
+        c = self.config
+        path, k = route.path, route.index
+        grid = self.map_of(world)
+        # Slow down where the next 2 m of path are tight: a narrow gap needs the drone on the path,
+        # and it answers a command in about half a second.
+        upcoming = path[k: k + max(2, int(2.0 / c.grid_resolution_m))]
+        tightest = min(grid.clearance_at(p) for p in upcoming)
+        room = float(np.clip((tightest - c.min_clearance_m) / (c.preferred_clearance_m - c.min_clearance_m),
+                             0.25, 1.0))
+        # The carrot: the path point lookahead_m further along the path than the drone's place on it.
+        carrot = path[min(len(path) - 1, k + max(1, int(round(c.lookahead_m / c.grid_resolution_m))))]
+        along = carrot - path[k]
+        along = along / max(float(np.linalg.norm(along)), 1e-9)
+        heading_error = math.remainder(math.atan2(along[1], along[0]) - yaw, 2 * math.pi)
+        to_goal = float(np.linalg.norm(path[-1] - xy))
+        # The drone can slide sideways: along the path, and back onto it.
+        speed = (c.speed * self.max_speed_mps * room * min(1.0, to_goal / c.lookahead_m)
+                 * max(0.0, math.cos(heading_error)) ** 2)
+        return speed * along + c.cross_track_gain * (path[k] - xy), heading_error
