@@ -54,17 +54,22 @@ def make_policy(backbone: str, input_size: tuple[int, int]) -> CrashClassifierPo
     return CrashClassifierPolicy(config)
 
 
-def median_ms(fn, repeats: int) -> float:
+def timings_ms(fn, repeats: int) -> list[float]:
     fn()  # warm-up: allocations and oneDNN kernel selection
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
         fn()
         times.append((time.perf_counter() - start) * 1000)
-    return statistics.median(times)
+    return times
 
 
-def bench_select_action(policy: CrashClassifierPolicy, n_envs: int, repeats: int) -> float:
+def median_ms(fn, repeats: int) -> float:
+    return statistics.median(timings_ms(fn, repeats))
+
+
+def bench_select_action(policy: CrashClassifierPolicy, n_envs: int, repeats: int) -> tuple[float, float]:
+    """(median, fastest) ms: on shared cores the fastest call is what the CPU does when it is ours."""
     policy.eval()
     batch = {CAMERA: torch.rand(n_envs, *FRAME)}
 
@@ -73,7 +78,8 @@ def bench_select_action(policy: CrashClassifierPolicy, n_envs: int, repeats: int
             policy.select_action(batch)
 
     policy.reset()
-    return median_ms(step, repeats)
+    times = timings_ms(step, repeats)
+    return statistics.median(times), min(times)
 
 
 def bench_controller(policy: CrashClassifierPolicy, n_envs: int, repeats: int) -> float:
@@ -112,19 +118,19 @@ def main() -> None:
     print(f"torch {torch.__version__}, {args.threads} threads, OMP_WAIT_POLICY={wait_policy}, "
           f"camera frame {FRAME[2]}x{FRAME[1]}, load average {os.getloadavg()[0]:.1f}")
     print(
-        f"{'backbone':<20}{'input':>9}{'act b=1 ms':>12}{'act b=8 ms':>12}"
+        f"{'backbone':<20}{'input':>9}{'act b=1 ms':>12}{'(fastest)':>11}{'act b=8 ms':>12}"
         f"{'ctrl b=8 ms':>13}{'train smp/s':>13}{'b=1 < 33 ms':>13}"
     )
     for backbone, input_size in CASES:
         policy = make_policy(backbone, input_size)
-        one = bench_select_action(policy, 1, args.repeats)
-        eight = bench_select_action(policy, 8, max(5, args.repeats // 3))
+        one, one_fastest = bench_select_action(policy, 1, args.repeats)
+        eight, _ = bench_select_action(policy, 8, max(5, args.repeats // 3))
         controller = bench_controller(policy, 8, args.repeats)
         train = bench_training(policy, 32, args.train_steps)
         size = f"{input_size[0]}x{input_size[1]}"
         print(
-            f"{backbone:<20}{size:>9}{one:>12.1f}{eight:>12.1f}{controller:>13.3f}{train:>13.1f}"
-            f"{'yes' if one < CAMERA_PERIOD_MS else 'no':>13}"
+            f"{backbone:<20}{size:>9}{one:>12.1f}{one_fastest:>11.1f}{eight:>12.1f}{controller:>13.3f}"
+            f"{train:>13.1f}{'yes' if one < CAMERA_PERIOD_MS else 'no':>13}"
         )
 
 

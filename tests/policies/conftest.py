@@ -1,7 +1,7 @@
 """A tiny crash dataset on disk, written through LeRobot's real recording API, for the policy tests.
 
-Each episode is one straight run toward a dark wall: the wall grows from a narrow band in the middle
-of the view to filling it at the collision. The first N+ frames are positive, the last N- negative
+Each episode is one straight run toward a dark wall: the wall grows as one over the distance, from a
+narrow band in the middle of the view to filling it in the last frames. The first N+ frames are positive, the last N- negative
 (the collision frame included), the middle unlabelled, as DESIGN.md's crash dataset has them.
 """
 
@@ -82,7 +82,7 @@ def write_crash_dataset(
         for t in range(frames_per_episode):
             to_collision = frames_per_episode - 1 - t
             label = 1 if t < n_positive else 0 if to_collision < n_negative else -1
-            closeness = 0.1 + 0.9 * t / (frames_per_episode - 1)
+            closeness = min(1.0, 2.5 / (to_collision + 1))  # apparent size grows as 1 / distance
             state = np.zeros(11, dtype=np.float32)
             state[[0, 6, 9, 10]] = 0.6, 1.0, 9.81, 100.0 - t
             dataset.add_frame(

@@ -73,6 +73,9 @@ def make_backbone(backbone: str, pretrained_weights: str | None, num_classes: in
         if isinstance(module, nn.BatchNorm2d):
             module.momentum = BATCH_NORM_MOMENTUM
     _replace_last_linear(model, num_classes)
+    # Kept in the default (contiguous) layout: channels_last makes AlexNet's three crops about 10 %
+    # faster here, but its non-contiguous AdamW state cannot be written to LeRobot's safetensors
+    # checkpoints.
     return model
 
 

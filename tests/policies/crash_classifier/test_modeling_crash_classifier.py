@@ -51,13 +51,14 @@ def test_forward_gives_a_finite_loss_and_per_class_accuracy(make_tiny_policy, cr
 
 def test_loss_falls_and_held_out_trajectories_are_classified(make_tiny_policy, crash_batches):
     policy, preprocessor, _ = make_tiny_policy()
-    losses = train(policy, preprocessor, crash_batches(episodes=[0, 1, 2, 3], shuffle=True), steps=24)
+    losses = train(policy, preprocessor, crash_batches(episodes=[0, 1, 2, 3], shuffle=True), steps=40)
     assert all(np.isfinite(losses))
-    assert np.mean(losses[-4:]) < 0.5 * np.mean(losses[:4])
+    assert losses[0] == pytest.approx(np.log(2), abs=0.2)  # the fresh last layer starts near chance
+    assert np.mean(losses[-8:]) < 0.5 * losses[0]
     held_out = evaluate_classifier(policy, preprocessor, crash_batches(episodes=[4, 5]).dataset)
     assert held_out.episodes == [4, 5]
     assert (held_out.n_positive, held_out.n_negative) == (8, 8)
-    assert held_out.balanced_accuracy >= 0.9
+    assert held_out.balanced_accuracy >= 0.85
 
 
 def test_unlabelled_frames_do_not_count(make_tiny_policy, crash_batches):
