@@ -44,7 +44,6 @@ class CrashClassifierPolicy(PreTrainedPolicy):
         own weights would overwrite anyway, so a trained policy loads where ImageNet's are absent."""
         super().__init__(config)
         config.validate_features()
-        self.config = config
         self.model = make_backbone(
             config.backbone, None if backbone_weights_from_checkpoint else config.pretrained_backbone_weights
         )

@@ -4,6 +4,7 @@ env's (`pixels` / `agent_pos`) and the robot's (`observation.images.front`) form
 import numpy as np
 import pytest
 import torch
+import torchvision
 
 from lerobot.envs.utils import preprocess_observation
 from lerobot.policies.utils import prepare_observation_for_inference
@@ -176,8 +177,6 @@ def test_a_trained_imagenet_policy_loads_without_the_imagenet_file(tmp_path, mon
     monkeypatch.setenv("TORCH_HOME", str(tmp_path / "torch"))
     checkpoint = tmp_path / "torch" / "hub" / "checkpoints" / "resnet18-f37072fd.pth"
     checkpoint.parent.mkdir(parents=True)
-    import torchvision
-
     torch.save(torchvision.models.resnet18().state_dict(), checkpoint)
     policy, preprocessor, _ = make_tiny_policy(pretrained_backbone_weights="ResNet18_Weights.IMAGENET1K_V1")
     policy.save_pretrained(tmp_path / "trained")
