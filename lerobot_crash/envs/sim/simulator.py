@@ -24,7 +24,6 @@ from lerobot_crash.envs.sim.drone import (  # noqa: E402
     SensorNoise,
     VelocityOdometry,
     euler_from_rotation,
-    rotation_from_quat,
 )
 from lerobot_crash.envs.sim.floorplan import FloorPlan, StartPose  # noqa: E402
 from lerobot_crash.envs.sim.scene import DRONE_BODY, FRONT_CAMERA, HULL_GEOM, build_mjcf  # noqa: E402

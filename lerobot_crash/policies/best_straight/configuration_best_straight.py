@@ -5,14 +5,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from lerobot.configs import FeatureType, NormalizationMode, PreTrainedConfig
+from lerobot.configs import NormalizationMode, PreTrainedConfig
 from lerobot.optim import AdamWConfig
-from lerobot.utils.constants import ACTION, OBS_ENV_STATE, OBS_STATE
+from lerobot.utils.constants import OBS_ENV_STATE, OBS_STATE
+
+from lerobot_crash.policies.drone_policy_config import DronePolicyConfigMixin, identity_normalization
 
 
 @PreTrainedConfig.register_subclass("best_straight")
 @dataclass
-class BestStraightConfig(PreTrainedConfig):
+class BestStraightConfig(DronePolicyConfigMixin, PreTrainedConfig):
     """At the start of a run, tries every heading from the start pose in the simulator's geometry and
     keeps the one with the longest free straight flight (the paper's oracle choice); turns to it on
     the drone's own heading estimate, then flies straight ahead without looking, until the run ends.
@@ -22,14 +24,7 @@ class BestStraightConfig(PreTrainedConfig):
     """
 
     # Nothing is learned or normalised: the state is read in radians, the action is raw.
-    normalization_mapping: dict[str, NormalizationMode] = field(
-        default_factory=lambda: {
-            "VISUAL": NormalizationMode.IDENTITY,
-            "STATE": NormalizationMode.IDENTITY,
-            "ENV": NormalizationMode.IDENTITY,
-            "ACTION": NormalizationMode.IDENTITY,
-        }
-    )
+    normalization_mapping: dict[str, NormalizationMode] = field(default_factory=identity_normalization)
     # Forward command: 0.33 x 3 m/s = 1 m/s, the paper's best-straight speed (Table 1: 3.3 m in 3 s,
     # 6.2 m in 6.6 s).
     speed: float = 0.33
@@ -60,24 +55,7 @@ class BestStraightConfig(PreTrainedConfig):
                 f"best_straight needs {missing} (the start pose, and the drone's own heading estimate); its "
                 f"input features are {sorted(self.input_features)}. Evaluate it with --env.type=crash_indoor."
             )
-        action = self.output_features.get(ACTION)
-        if action is None or action.type is not FeatureType.ACTION or tuple(action.shape) != (4,):
-            raise ValueError(f"best_straight commands the 4-float drone action; output features: {self.output_features}")
+        self.check_drone_action("best_straight")
 
     def get_optimizer_preset(self) -> AdamWConfig:
         return AdamWConfig(lr=0.0)
-
-    def get_scheduler_preset(self) -> None:
-        return None
-
-    @property
-    def observation_delta_indices(self) -> None:
-        return None
-
-    @property
-    def action_delta_indices(self) -> None:
-        return None
-
-    @property
-    def reward_delta_indices(self) -> None:
-        return None

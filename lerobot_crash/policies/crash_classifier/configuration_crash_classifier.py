@@ -4,19 +4,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from lerobot.configs import FeatureType, NormalizationMode, PreTrainedConfig
+from lerobot.configs import NormalizationMode, PreTrainedConfig
 from lerobot.optim import AdamWConfig
-from lerobot.utils.constants import ACTION
+
+from lerobot_crash.policies.drone_policy_config import DronePolicyConfigMixin
 
 from .backbones import MIN_INPUT_PX, check_backbone
-
-# DESIGN.md's action contract, in this order.
-ACTION_NAMES = ("x.vel", "y.vel", "z.vel", "yaw.vel")
 
 
 @PreTrainedConfig.register_subclass("crash_classifier")
 @dataclass
-class CrashClassifierConfig(PreTrainedConfig):
+class CrashClassifierConfig(DronePolicyConfigMixin, PreTrainedConfig):
     """Image -> P(flying straight is safe), flown with the paper's three-crop controller.
 
     Velocities are fractions of the drone's maxima (DESIGN.md's action contract: the simulated
@@ -105,27 +103,7 @@ class CrashClassifierConfig(PreTrainedConfig):
                 "crash_classifier looks through exactly one camera (observation.images.front); got "
                 f"{sorted(self.image_features) or 'none'} among the input features."
             )
-        action = self.output_features.get(ACTION)
-        if action is None or action.type is not FeatureType.ACTION or tuple(action.shape) != (4,):
-            raise ValueError(
-                f"crash_classifier commands a 4-float action {ACTION_NAMES}; the output features are "
-                f"{self.output_features}."
-            )
+        self.check_drone_action("crash_classifier")
 
     def get_optimizer_preset(self) -> AdamWConfig:
         return AdamWConfig(lr=self.optimizer_lr, weight_decay=self.optimizer_weight_decay)
-
-    def get_scheduler_preset(self) -> None:
-        return None
-
-    @property
-    def observation_delta_indices(self) -> None:
-        return None
-
-    @property
-    def action_delta_indices(self) -> None:
-        return None
-
-    @property
-    def reward_delta_indices(self) -> None:
-        return None

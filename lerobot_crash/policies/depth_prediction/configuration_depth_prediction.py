@@ -5,9 +5,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from lerobot.configs import FeatureType, NormalizationMode, PreTrainedConfig
+from lerobot.configs import NormalizationMode, PreTrainedConfig
 from lerobot.optim import AdamWConfig
-from lerobot.utils.constants import ACTION
+
+from lerobot_crash.policies.drone_policy_config import DronePolicyConfigMixin
 
 # The depth camera's key in the depth dataset (LeRobot's depth-map camera feature, `is_depth_map`).
 DEPTH_KEY = "observation.images.front_depth"
@@ -16,7 +17,7 @@ DEPTH_UNITS_M = {"m": 1.0, "mm": 0.001}
 
 @PreTrainedConfig.register_subclass("depth_prediction")
 @dataclass
-class DepthPredictionConfig(PreTrainedConfig):
+class DepthPredictionConfig(DronePolicyConfigMixin, PreTrainedConfig):
     """RGB image -> metric depth map (trained on RGB-D pairs whose depth sees through glass, as a
     structured-light sensor's does), then: fly forward toward the deepest direction of the image's
     horizon band; when what lies straight ahead is close, stop and turn in place to the deeper side.
@@ -100,24 +101,7 @@ class DepthPredictionConfig(PreTrainedConfig):
         if len(rgb) != 1:
             raise ValueError(f"depth_prediction looks through exactly one RGB camera; got {rgb or 'none'} besides "
                              f"the depth target {self.depth_key}")
-        action = self.output_features.get(ACTION)
-        if action is None or action.type is not FeatureType.ACTION or tuple(action.shape) != (4,):
-            raise ValueError(f"depth_prediction commands the 4-float drone action; output features: {self.output_features}")
+        self.check_drone_action("depth_prediction")
 
     def get_optimizer_preset(self) -> AdamWConfig:
         return AdamWConfig(lr=self.optimizer_lr, weight_decay=self.optimizer_weight_decay)
-
-    def get_scheduler_preset(self) -> None:
-        return None
-
-    @property
-    def observation_delta_indices(self) -> None:
-        return None
-
-    @property
-    def action_delta_indices(self) -> None:
-        return None
-
-    @property
-    def reward_delta_indices(self) -> None:
-        return None

@@ -16,7 +16,6 @@ back in millimetres by default), `action` (the hover command, zeros: LeRobot's t
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 import time
 from collections.abc import Sequence

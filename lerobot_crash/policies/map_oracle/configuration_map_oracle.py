@@ -4,14 +4,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from lerobot.configs import FeatureType, NormalizationMode, PreTrainedConfig
+from lerobot.configs import NormalizationMode, PreTrainedConfig
 from lerobot.optim import AdamWConfig
-from lerobot.utils.constants import ACTION, OBS_ENV_STATE
+from lerobot.utils.constants import OBS_ENV_STATE
+
+from lerobot_crash.policies.drone_policy_config import DronePolicyConfigMixin, identity_normalization
 
 
 @PreTrainedConfig.register_subclass("map_oracle")
 @dataclass
-class MapOracleConfig(PreTrainedConfig):
+class MapOracleConfig(DronePolicyConfigMixin, PreTrainedConfig):
     """Patrols the building on planned paths, flying from its current place to the place farthest
     from it, and on, with the true pose (`observation.environment_state`) and the floor plan (the
     env's task names it). Privileged: it stands in Table 1 where the paper had a human pilot.
@@ -20,14 +22,7 @@ class MapOracleConfig(PreTrainedConfig):
     """
 
     # Nothing is learned or normalised: the pose is used in metres and radians, the action is raw.
-    normalization_mapping: dict[str, NormalizationMode] = field(
-        default_factory=lambda: {
-            "VISUAL": NormalizationMode.IDENTITY,
-            "STATE": NormalizationMode.IDENTITY,
-            "ENV": NormalizationMode.IDENTITY,
-            "ACTION": NormalizationMode.IDENTITY,
-        }
-    )
+    normalization_mapping: dict[str, NormalizationMode] = field(default_factory=identity_normalization)
     # Grid cell size (m) of the planner's map of the floor plan.
     grid_resolution_m: float = 0.1
     # Paths keep the drone's centre this far (m) from everything: the hull's half-diagonal (0.34 m)
@@ -73,24 +68,7 @@ class MapOracleConfig(PreTrainedConfig):
                 f"map_oracle flies on the true pose ({OBS_ENV_STATE}), which only the simulator knows; "
                 f"its input features are {sorted(self.input_features)}. Evaluate it with --env.type=crash_indoor."
             )
-        action = self.output_features.get(ACTION)
-        if action is None or action.type is not FeatureType.ACTION or tuple(action.shape) != (4,):
-            raise ValueError(f"map_oracle commands the 4-float drone action; output features: {self.output_features}")
+        self.check_drone_action("map_oracle")
 
     def get_optimizer_preset(self) -> AdamWConfig:
         return AdamWConfig(lr=0.0)
-
-    def get_scheduler_preset(self) -> None:
-        return None
-
-    @property
-    def observation_delta_indices(self) -> None:
-        return None
-
-    @property
-    def action_delta_indices(self) -> None:
-        return None
-
-    @property
-    def reward_delta_indices(self) -> None:
-        return None
