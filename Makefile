@@ -34,4 +34,4 @@ demo: setup
 	$(VENV)/bin/lerobot-crash demo
 
 bench: setup
-	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+	$(VENV)/bin/lerobot-crash bench

@@ -15,6 +15,7 @@ COMMANDS: dict[str, str] = {
     "push": "lerobot_crash.datasets.push:main",
     "record": "lerobot_crash.datasets.record:main",
     "benchmark": "lerobot_crash.benchmark.cli:main",
+    "bench": "lerobot_crash.bench:main",
     "demo": "lerobot_crash.demo:main",
 }
 
