@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -99,9 +100,12 @@ def run_job(job: EvalJob, episodes: int, fps: int, battery_s: float, threads: in
     job.eval_dir.mkdir(parents=True)
     # PASSIVE: idle OpenMP threads sleep instead of spinning on cores the other jobs need.
     env = {**os.environ, "OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads), "OMP_WAIT_POLICY": "PASSIVE"}
+    command = lerobot_eval_command(job, episodes, fps, battery_s)
     with open(job.log_path, "w") as log:
-        done = subprocess.run(lerobot_eval_command(job, episodes, fps, battery_s), stdout=log,
-                              stderr=subprocess.STDOUT, env=env)
+        # The command first, so that one run can be repeated by hand from its log.
+        log.write("$ " + shlex.join(command) + "\n")
+        log.flush()
+        done = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, env=env)
     if done.returncode != 0:
         tail = job.log_path.read_text(errors="replace").strip().splitlines()[-15:]
         raise RuntimeError(f"lerobot-eval failed (exit {done.returncode}) for {job.method.policy_type} in "

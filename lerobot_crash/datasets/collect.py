@@ -46,6 +46,7 @@ WORKDIR = ".collect"
 # 128 x 72), many enough that the final merge has few datasets to aggregate.
 SEGMENT = 50
 LOCALIZERS = ("dead_reckoning", "motion_capture")
+PLACEMENTS = ("random", "start_poses")
 
 
 @dataclass
@@ -62,6 +63,12 @@ class CollectConfig:
     workers: int = 2
     # Frames per second of the dataset, also the control rate: at 1 m/s a frame every 10 cm.
     fps: int = 10
+    # Where each flight takes off: "random", anywhere in the building at least `placement_clearance_m`
+    # from everything (the paper: "the drone is first placed randomly"), so that the positive frames
+    # are seen from all over it; or "start_poses", one of the world's five start poses.
+    placement: str = "random"
+    # Clearance (m) of a random take-off place: the hull's half-diagonal (0.34 m) with room to turn.
+    placement_clearance_m: float = 0.75
     # Seed of the random directions, start places and sensor noise.
     seed: int = 0
     # "I/N": collect only the I-th of N parts of the worlds (0-based), e.g. one per machine.
@@ -89,6 +96,13 @@ class CollectConfig:
             raise ValueError(f"--workers must be at least 1, got {self.workers}")
         if not 1 <= self.fps <= 60:
             raise ValueError(f"--fps must be between 1 and 60, got {self.fps}")
+        if self.placement not in PLACEMENTS:
+            raise ValueError(f"--placement must be one of {', '.join(PLACEMENTS)}, got {self.placement!r}")
+        from lerobot_crash.envs.sim.clearance import HULL_CLEARANCE_M
+
+        if self.placement_clearance_m < HULL_CLEARANCE_M:
+            raise ValueError(f"--placement_clearance_m {self.placement_clearance_m} must be at least the hull's "
+                             f"half-diagonal, {HULL_CLEARANCE_M} m, or the drone takes off touching something")
         if self.localizer not in LOCALIZERS:
             raise ValueError(f"--localizer must be one of {', '.join(LOCALIZERS)}, got {self.localizer!r}")
         if self.crashes_per_world is not None and self.crashes_per_world < 1:
@@ -304,6 +318,7 @@ def collect_unit(cfg: CollectConfig, unit: Unit, workdir: Path, labeling: dict,
                  report: Callable[[str], None]) -> None:
     """Fly in ``unit.world`` until its quota of kept trajectories is on disk."""
     from lerobot_crash.envs.sim import SimConfig, Simulator, StartPose, load_world
+    from lerobot_crash.envs.sim.clearance import ClearanceGrid
 
     state = UnitState(workdir / unit.name)
     if state.kept >= unit.quota:
@@ -311,6 +326,7 @@ def collect_unit(cfg: CollectConfig, unit: Unit, workdir: Path, labeling: dict,
         return
     plan = load_world(unit.world)
     sim = Simulator(plan, SimConfig(image_width=cfg.image_width, image_height=cfg.image_height, seed=cfg.seed))
+    grid = ClearanceGrid(plan) if cfg.placement == "random" else None
     pilot = _make_pilot(cfg)
     n_pos, n_neg = labeling["n_positive"], labeling["n_negative"]
     flight_cfg = cfg.flight if pilot is None else dataclasses.replace(cfg.flight, max_straight_s=240.0)
@@ -318,8 +334,9 @@ def collect_unit(cfg: CollectConfig, unit: Unit, workdir: Path, labeling: dict,
     try:
         while state.kept < unit.quota:
             rng = _flight_rng(cfg, unit, flight)
-            start = plan.start_poses[int(rng.integers(len(plan.start_poses)))]
-            sim.reset(StartPose(start.at, float(rng.uniform(-180, 180))), airborne=False,
+            at = (grid.random_place(rng, cfg.placement_clearance_m) if grid is not None
+                  else plan.start_poses[int(rng.integers(len(plan.start_poses)))].at)
+            sim.reset(StartPose(at, float(rng.uniform(-180, 180))), airborne=False,
                       seed=int(rng.integers(2**31)))
             sim.take_off()
             localizer = (ExternalPose(lambda: (*sim.state().position[:2], sim.state().yaw))

@@ -86,6 +86,9 @@ def test_every_cell_of_a_tiny_benchmark_is_filled_through_lerobot_eval(tmp_path)
         # lerobot-eval's own numbers: avg_sum_reward is the table's average distance.
         eval_info = json.loads((out / "eval" / method.policy_type / "tiny" / "eval_info.json").read_text())
         assert eval_info["overall"]["avg_sum_reward"] == pytest.approx(cell["avg_distance_m"], abs=0.006)
+        # Its log opens with the command line that repeats it.
+        first = (out / "eval" / method.policy_type / "tiny" / "lerobot_eval.log").read_text().splitlines()[0]
+        assert first.startswith("$ ") and "lerobot-eval" in first and f"--env.task={world}" in first
     # The map oracle flies its whole (3 s) battery; the best straight line heads for the far wall.
     assert [r["end_reason"] for r in report["results"]["map_oracle"]["tiny"]["runs"]] == ["battery"] * 2
     # Its headings: the longest line from the west end runs east (to a far corner), from the east end west.

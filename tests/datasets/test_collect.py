@@ -182,6 +182,8 @@ def test_continuing_with_other_settings_is_refused(worlds, tmp_path):
     ({"shard": "2/2"}, "need 0 <= I < N"),
     ({"shard": "half"}, "must look like I/N"),
     ({"localizer": "gps"}, "--localizer must be one of"),
+    ({"placement": "anywhere"}, "--placement must be one of random, start_poses"),
+    ({"placement_clearance_m": 0.2}, "at least the hull's half-diagonal, 0.35 m"),
 ])
 def test_bad_settings_say_what_is_wrong(bad, message):
     with pytest.raises(ValueError, match=message):

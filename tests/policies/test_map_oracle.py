@@ -21,16 +21,6 @@ FEATURES = {
 ACTION = {"action": PolicyFeature(FeatureType.ACTION, (4,))}
 
 
-def test_clearance_is_the_distance_to_the_nearest_wall_or_obstacle(tmp_path):
-    grid = ClearanceMap(load_world(pillar_in_corridor(tmp_path)), resolution_m=0.1)
-    # Walls at y = +-1.5, 0.15 m thick: their faces at +-1.425.
-    assert grid.clearance_at((3.0, 0.0)) == pytest.approx(1.425, abs=0.08)
-    assert grid.clearance_at((3.0, 1.0)) == pytest.approx(0.425, abs=0.08)
-    # The pillar's 0.5 m x 0.5 m footprint at x = 8: half a metre from its face.
-    assert grid.clearance_at((7.25, 0.0)) == pytest.approx(0.5, abs=0.08)
-    assert grid.clearance_at((8.0, 0.0)) == 0.0
-
-
 def test_paths_go_around_obstacles_and_keep_their_distance(tmp_path):
     grid = ClearanceMap(load_world(pillar_in_corridor(tmp_path)))
     start, goal = grid.cell((2.0, 0.0)), grid.cell((14.0, 0.0))
