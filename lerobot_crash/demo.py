@@ -175,7 +175,8 @@ def main(argv: list[str] | None = None) -> int:
                     "print Table 1, all under one folder.")
     parser.add_argument("--out", default="outputs/demo", help="output folder (default outputs/demo)")
     parser.add_argument("--crashes", type=int, default=1000, help="crashes to collect in the training worlds")
-    parser.add_argument("--classifier-steps", type=int, default=2000, help="lerobot-train steps of the classifier")
+    # 4000 steps on one core take about as long as recording and training the depth baseline on the other.
+    parser.add_argument("--classifier-steps", type=int, default=4000, help="lerobot-train steps of the classifier")
     parser.add_argument("--depth-frames", type=int, default=3000, help="RGB-D pairs for the depth baseline")
     parser.add_argument("--depth-steps", type=int, default=1500, help="lerobot-train steps of the depth network")
     parser.add_argument("--episodes", type=int, default=5, help="benchmark runs per world (the paper's 5)")

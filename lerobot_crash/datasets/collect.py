@@ -334,7 +334,7 @@ def collect_unit(cfg: CollectConfig, unit: Unit, workdir: Path, labeling: dict,
     try:
         while state.kept < unit.quota:
             rng = _flight_rng(cfg, unit, flight)
-            at = (grid.random_place(rng, cfg.placement_clearance_m) if grid is not None
+            at = (tuple(grid.random_places(rng, 1, cfg.placement_clearance_m)[0]) if grid is not None
                   else plan.start_poses[int(rng.integers(len(plan.start_poses)))].at)
             sim.reset(StartPose(at, float(rng.uniform(-180, 180))), airborne=False,
                       seed=int(rng.integers(2**31)))

@@ -69,6 +69,7 @@ class ClearanceGrid:
         # The grid's edge is as good as a wall: nothing is placed or planned off the plan.
         self.clearance[[0, -1], :] = 0.0
         self.clearance[:, [0, -1]] = 0.0
+        self._free_cells: dict[tuple[float, float], np.ndarray] = {}
 
     def cell(self, xy) -> tuple[int, int]:
         """The cell that holds the point xy (clamped onto the grid)."""
@@ -107,14 +108,17 @@ class ClearanceGrid:
                     queue.append((ni, nj))
         return seen
 
-    def random_place(self, rng: np.random.Generator, min_clearance_m: float,
-                     passage_clearance_m: float = HULL_CLEARANCE_M) -> tuple[float, float]:
-        """A uniformly random point (x, y) of the building at least ``min_clearance_m`` from everything,
-        among the places the drone can fly to from a start pose (through gaps of ``passage_clearance_m``)."""
-        cells = np.argwhere(self.reachable(passage_clearance_m) & (self.clearance >= min_clearance_m))
+    def random_places(self, rng: np.random.Generator, n: int, min_clearance_m: float,
+                      passage_clearance_m: float = HULL_CLEARANCE_M) -> np.ndarray:
+        """(n, 2) uniformly random points (x, y) of the building at least ``min_clearance_m`` from
+        everything, among the places the drone can fly to from a start pose (through gaps of
+        ``passage_clearance_m``)."""
+        key = (min_clearance_m, passage_clearance_m)
+        if key not in self._free_cells:
+            self._free_cells[key] = np.argwhere(self.reachable(passage_clearance_m) & (self.clearance >= min_clearance_m))
+        cells = self._free_cells[key]
         if len(cells) == 0:
             raise ValueError(f"{self.plan.name}: no place inside is {min_clearance_m} m from everything "
                              "(are the start poses inside walls or obstacles?)")
-        i, j = cells[int(rng.integers(len(cells)))]
-        x, y = self.point((int(i), int(j))) + rng.uniform(-0.5, 0.5, 2) * self.resolution_m
-        return float(x), float(y)
+        picks = cells[rng.integers(len(cells), size=n)]
+        return self.origin + (picks + 0.5 + rng.uniform(-0.5, 0.5, size=(n, 2))) * self.resolution_m

@@ -4,7 +4,7 @@ A depth network like the paper's (Eigen et al.) learns from a depth sensor's fra
 sensors see through glass. So the labels here are the simulator's metric depth with glass panes
 transparent to it (`sensor_depth`), at half the RGB resolution. Each frame comes from the drone hovering at
 a random place and heading in a training world's free space (at least 0.3 m from everything, reachable
-from the world's first start pose); one episode holds one world's frames.
+from the world's start poses); one episode holds one world's frames.
 
     python -m lerobot_crash.policies.depth_prediction.depth_dataset --out outputs/depth --frames 3000
 
@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from lerobot_crash.envs.sim import ACTION_NAMES, TRAINING_WORLDS, SimConfig, Simulator, StartPose, load_world
-from lerobot_crash.policies.map_oracle.planner import ClearanceMap
+from lerobot_crash.envs.sim.clearance import ClearanceGrid
 
 from .configuration_depth_prediction import DEPTH_KEY
 
@@ -65,17 +65,9 @@ def sensor_depth(sim: Simulator) -> np.ndarray:
 
 
 def free_places(plan, rng: np.random.Generator, n: int) -> list[StartPose]:
-    """n random places and headings in the plan's free space, reachable from its first start pose."""
-    grid = ClearanceMap(plan)
-    start = grid.nearest_free(plan.start_poses[0].at, MIN_CLEARANCE_M)
-    if start is None:
-        raise ValueError(f"{plan.name}: no free space {MIN_CLEARANCE_M} m from everything")
-    cost, _ = grid.costs_from(start, MIN_CLEARANCE_M, MIN_CLEARANCE_M)
-    cells = np.argwhere(np.isfinite(cost))
-    picks = cells[rng.integers(len(cells), size=n)]
-    jitter = rng.uniform(-0.5, 0.5, size=(n, 2)) * grid.resolution_m
-    return [StartPose(tuple(float(v) for v in grid.point(c) + j), float(rng.uniform(-180.0, 180.0)))
-            for c, j in zip(picks, jitter)]
+    """n random places and headings in the plan's free space, reachable from its start poses."""
+    places = ClearanceGrid(plan).random_places(rng, n, MIN_CLEARANCE_M, passage_clearance_m=MIN_CLEARANCE_M)
+    return [StartPose((float(x), float(y)), float(rng.uniform(-180.0, 180.0))) for x, y in places]
 
 
 def record_depth_dataset(

@@ -31,7 +31,7 @@ def test_clearance_is_the_distance_to_the_nearest_wall_or_obstacle():
 def test_random_places_cover_the_building_and_keep_their_clearance():
     grid = ClearanceGrid(CORRIDOR)
     rng = np.random.default_rng(0)
-    places = np.array([grid.random_place(rng, 0.75) for _ in range(400)])
+    places = grid.random_places(rng, 400, 0.75)
     # Inside the corridor, never in the walled-off box beyond it, never near the pillar or a wall.
     assert np.all((places[:, 0] > 0) & (places[:, 0] < 20) & (np.abs(places[:, 1]) < 1.5))
     assert all(grid.clearance_at(p) >= 0.75 - 0.08 for p in places)
@@ -44,4 +44,4 @@ def test_random_places_cover_the_building_and_keep_their_clearance():
 def test_a_plan_with_no_room_anywhere_is_a_clear_error():
     grid = ClearanceGrid(CORRIDOR)
     with pytest.raises(ValueError, match="no place inside is 2.0 m from everything"):
-        grid.random_place(np.random.default_rng(0), 2.0)
+        grid.random_places(np.random.default_rng(0), 1, 2.0)
