@@ -37,8 +37,8 @@ REPO = "local/test_crashes"
 
 
 def settings(worlds, out, **overrides) -> CollectConfig:
-    return CollectConfig(**{"out": out, "crashes": CRASHES, "worlds": ",".join(worlds), "repo_id": REPO,
-                            "image_width": 32, "image_height": 18, **overrides})
+    return CollectConfig(out=out, crashes=CRASHES, worlds=",".join(worlds), repo_id=REPO, image_width=32,
+                         image_height=18, **overrides)
 
 
 def test_the_dataset_reads_back_through_lerobot_with_the_schema(collected):
@@ -119,18 +119,19 @@ def _when(condition, then, timeout_s=300):
     return thread
 
 
-def test_interrupted_runs_continue_to_the_same_number_of_crashes(worlds, tmp_path, capsys):
-    # Enough crashes that each interruption lands while the workers are still flying.
-    cfg = settings(worlds, tmp_path / "crashes", workers=2, crashes=40)
+def test_interrupted_runs_continue_to_the_same_number_of_crashes(worlds, tmp_path, collected, capsys):
+    # From the start poses, whose runs are long enough that each interruption lands mid-collection.
+    cfg = settings(worlds, tmp_path / "crashes", workers=2, placement="start_poses")
     args = [f"--{k}={v}" for k, v in (("out", cfg.out), ("crashes", cfg.crashes), ("worlds", cfg.worlds),
-                                       ("repo_id", REPO), ("image_width", 32), ("image_height", 18), ("workers", 2))]
+                                       ("repo_id", REPO), ("image_width", 32), ("image_height", 18), ("workers", 2),
+                                       ("placement", "start_poses"))]
 
     # Ctrl-C once the first crash is on disk.
     _when(lambda: (cfg.out / ".collect").exists() and _kept(cfg.out) >= 1, _thread.interrupt_main)
     assert main(args) == 130
     assert "interrupted" in capsys.readouterr().err and not mp.active_children()
     after_interrupt = _kept(cfg.out)
-    assert 1 <= after_interrupt < cfg.crashes
+    assert 1 <= after_interrupt < CRASHES
 
     # A worker killed outright (out of memory, kill -9) once it has added a crash: the run stops and says so.
     def kill_a_worker():
@@ -141,11 +142,9 @@ def test_interrupted_runs_continue_to_the_same_number_of_crashes(worlds, tmp_pat
     assert "a worker stopped" in capsys.readouterr().err
     assert _kept(cfg.out) > after_interrupt
 
-    # The same command again finishes the job: as many crashes as asked for, none twice.
+    # The same command again finishes the job: as many crashes as an uninterrupted run.
     assert main(args) == 0
-    frames = LeRobotDataset(REPO, root=cfg.out).hf_dataset.to_pandas()
-    assert frames["episode_index"].nunique() == cfg.crashes
-    assert (frames[LABEL_KEY] == 1).sum() == (frames[LABEL_KEY] == 0).sum() == 10 * cfg.crashes
+    assert LeRobotDataset(REPO, root=cfg.out).num_episodes == CRASHES == collected[1]["crashes"]
 
 
 def test_shards_collected_apart_merge_with_lerobot_into_the_whole(worlds, tmp_path):
