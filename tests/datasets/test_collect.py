@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import os
-import _thread
 import multiprocessing as mp
 import signal
 import threading
@@ -37,8 +36,8 @@ REPO = "local/test_crashes"
 
 
 def settings(worlds, out, **overrides) -> CollectConfig:
-    return CollectConfig(out=out, crashes=CRASHES, worlds=",".join(worlds), repo_id=REPO, image_width=32,
-                         image_height=18, **overrides)
+    return CollectConfig(**{"out": out, "crashes": CRASHES, "worlds": ",".join(worlds), "repo_id": REPO,
+                            "image_width": 32, "image_height": 18, **overrides})
 
 
 def test_the_dataset_reads_back_through_lerobot_with_the_schema(collected):
@@ -119,19 +118,21 @@ def _when(condition, then, timeout_s=300):
     return thread
 
 
-def test_interrupted_runs_continue_to_the_same_number_of_crashes(worlds, tmp_path, collected, capsys):
-    # From the start poses, whose runs are long enough that each interruption lands mid-collection.
-    cfg = settings(worlds, tmp_path / "crashes", workers=2, placement="start_poses")
+def test_interrupted_runs_continue_to_the_same_number_of_crashes(worlds, tmp_path, capsys):
+    # Enough crashes that each interruption lands while the workers are still flying.
+    cfg = settings(worlds, tmp_path / "crashes", workers=2, placement="start_poses", crashes=120)
     args = [f"--{k}={v}" for k, v in (("out", cfg.out), ("crashes", cfg.crashes), ("worlds", cfg.worlds),
                                        ("repo_id", REPO), ("image_width", 32), ("image_height", 18), ("workers", 2),
                                        ("placement", "start_poses"))]
 
-    # Ctrl-C once the first crash is on disk.
-    _when(lambda: (cfg.out / ".collect").exists() and _kept(cfg.out) >= 1, _thread.interrupt_main)
+    # Ctrl-C once the first crash is on disk: a real SIGINT, as a terminal sends it, which also wakes a
+    # main thread blocked waiting for the workers' reports.
+    _when(lambda: (cfg.out / ".collect").exists() and _kept(cfg.out) >= 1,
+          lambda: os.kill(os.getpid(), signal.SIGINT))
     assert main(args) == 130
     assert "interrupted" in capsys.readouterr().err and not mp.active_children()
     after_interrupt = _kept(cfg.out)
-    assert 1 <= after_interrupt < CRASHES
+    assert 1 <= after_interrupt < cfg.crashes
 
     # A worker killed outright (out of memory, kill -9) once it has added a crash: the run stops and says so.
     def kill_a_worker():
@@ -144,7 +145,7 @@ def test_interrupted_runs_continue_to_the_same_number_of_crashes(worlds, tmp_pat
 
     # The same command again finishes the job: as many crashes as an uninterrupted run.
     assert main(args) == 0
-    assert LeRobotDataset(REPO, root=cfg.out).num_episodes == CRASHES == collected[1]["crashes"]
+    assert LeRobotDataset(REPO, root=cfg.out).num_episodes == cfg.crashes
 
 
 def test_shards_collected_apart_merge_with_lerobot_into_the_whole(worlds, tmp_path):

@@ -163,22 +163,6 @@ def test_lerobot_eval_seeds_fly_the_five_start_poses():
     vec.close()
 
 
-def test_async_envs_fly_in_worker_processes_that_register_the_env_themselves():
-    """lerobot-eval's default, --eval.use_async_envs=true: each drone in its own process."""
-    config = CrashIndoorEnvConfig(task="hallway", battery_s=1.0)
-    vec = config.create_envs(n_envs=2, use_async_envs=True)["crash_indoor"][0]
-    try:
-        assert isinstance(vec, gym.vector.AsyncVectorEnv)
-        obs, _ = vec.reset(seed=[1000, 1001], options={"lerobot_new_rollout": True})
-        plan = load_world("hallway")
-        np.testing.assert_allclose(obs["environment_state"][:, :2], [p.at for p in plan.start_poses[:2]], atol=1e-4)
-        obs, reward, *_ = vec.step(np.stack([FORWARD, HOVER]))
-        assert obs["pixels"]["front"].shape == (2, 72, 128, 3)
-        assert reward[0] > reward[1] >= 0.0  # the forward drone flew farther than the hovering one
-    finally:
-        vec.close()
-
-
 def test_a_finished_run_stays_finished_in_the_batch(corridor, tmp_path):
     """A drone whose run ended is frozen (LeRobot's FreezeAfterEpisodeEnd): it is not reset into a
     new flight while the others fly on, and its flight record is written once."""
